@@ -1,0 +1,46 @@
+# SPDX-License-Identifier: BSD-3-Clause
+cmake_minimum_required(VERSION 3.22)
+project(octoray VERSION 0.1.0 LANGUAGES CXX)
+
+option(OCTORAY_WITH_TBB "Build the TBB backend" ON)
+option(OCTORAY_WITH_VULKAN "Build the Vulkan compute backend" ON)
+option(OCTORAY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OCTORAY_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(OCTORAY_BUILD_APPS "Build the octoray CLI" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(octomap REQUIRED)
+find_package(TBB REQUIRED)
+
+add_subdirectory(src)
+if(OCTORAY_BUILD_APPS)
+  add_subdirectory(apps/octoray)
+endif()
+if(OCTORAY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(OCTORAY_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/octoray DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT octorayTargets NAMESPACE octoray::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/octoray)
+configure_package_config_file(cmake/octorayConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/octorayConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/octoray)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/octorayConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/octorayConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/octorayConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/octoray)

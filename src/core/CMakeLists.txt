@@ -1,0 +1,9 @@
+target_sources(octoray PRIVATE
+  backend.cpp
+  config.cpp
+  key_collector.cpp
+  mapper.cpp
+  octree.cpp
+  octree_ops.cpp
+  octree_update.cpp
+  serial_stage.cpp)

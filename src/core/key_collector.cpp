@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "core/key_collector.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <numeric>
+
+namespace octoray::detail {
+
+namespace {
+constexpr std::size_t kInitialSlots = 1 << 12;
+
+std::size_t slot_of(uint64_t brick_code, std::size_t slot_mask) {
+  return static_cast<std::size_t>((brick_code * 0x9E3779B97F4A7C15ull) >> 20) & slot_mask;
+}
+}  // namespace
+
+KeyCollector::KeyCollector() : slots_(kInitialSlots, 0), slot_brick_(kInitialSlots, 0) {}
+
+void KeyCollector::clear() {
+  std::fill(slots_.begin(), slots_.end(), 0);
+  brick_codes_.clear();
+  bricks_.clear();
+  last_code_ = ~uint64_t{0};
+}
+
+std::size_t KeyCollector::memory_bytes() const {
+  return slots_.capacity() * sizeof(uint64_t) + slot_brick_.capacity() * sizeof(uint32_t) +
+         brick_codes_.capacity() * sizeof(uint64_t) + bricks_.capacity() * sizeof(Brick);
+}
+
+uint32_t KeyCollector::find_or_insert(uint64_t brick_code) {
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t slot = slot_of(brick_code, mask);; slot = (slot + 1) & mask) {
+    if (slots_[slot] == brick_code + 1) return slot_brick_[slot];
+    if (slots_[slot] == 0) {
+      const auto index = static_cast<uint32_t>(bricks_.size());
+      slots_[slot] = brick_code + 1;
+      slot_brick_[slot] = index;
+      brick_codes_.push_back(brick_code);
+      bricks_.emplace_back();
+      if (2 * bricks_.size() > slots_.size()) grow();  // keep the load under one half
+      return index;
+    }
+  }
+}
+
+void KeyCollector::grow() {
+  const std::size_t size = slots_.size() * 2;
+  slots_.assign(size, 0);
+  slot_brick_.assign(size, 0);
+  const std::size_t mask = size - 1;
+  for (uint32_t index = 0; index < brick_codes_.size(); ++index) {
+    std::size_t slot = slot_of(brick_codes_[index], mask);
+    while (slots_[slot] != 0) slot = (slot + 1) & mask;
+    slots_[slot] = brick_codes_[index] + 1;
+    slot_brick_[slot] = index;
+  }
+}
+
+void emit_brick_updates(uint64_t brick_code, const KeyCollector::Brick& brick, std::vector<VoxelUpdate>& out) {
+  for (unsigned word = 0; word < 8; ++word) {
+    const uint64_t occupied = brick.occupied_bits[word];
+    uint64_t any = occupied | brick.free_bits[word];
+    while (any != 0) {
+      const unsigned bit = static_cast<unsigned>(std::countr_zero(any));
+      any &= any - 1;
+      const uint64_t morton = (brick_code << 9) | (word << 6) | bit;
+      out.push_back((morton << 1) | ((occupied >> bit) & 1));
+    }
+  }
+}
+
+void KeyCollector::extract_sorted(std::vector<VoxelUpdate>& out) const {
+  std::vector<uint32_t> order(brick_codes_.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return brick_codes_[a] < brick_codes_[b]; });
+  for (uint32_t index : order) emit_brick_updates(brick_codes_[index], bricks_[index], out);
+}
+
+}  // namespace octoray::detail

@@ -1,0 +1,171 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Whole-tree operations with OctoMap's semantics: prune, expand, max-likelihood,
+// inner occupancy, and conversion to and from octomap::OcTree.
+#include "core/octree_storage.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <limits>
+#include <sstream>
+
+namespace octoray {
+
+using detail::kNoChildren;
+using detail::Node;
+using detail::kRootArena;
+
+namespace {
+constexpr NodeRef kRootRef{kRootArena, 0};
+}
+
+bool Octree::Impl::prune_node(NodeRef ref) {
+  const Node& n = node(ref);
+  if (n.children == kNoChildren) return false;
+  const uint32_t arena = child_arena(ref);
+  if (arenas[arena].masks[n.children] != 0xFF) return false;
+  const Node* kids = &arenas[arena].nodes[n.children * 8];
+  for (int i = 0; i < 8; ++i) {
+    // float == as OcTreeNode::operator== compares, so -0.0f equals 0.0f there too.
+    if (kids[i].children != kNoChildren || !(kids[i].log_odds == kids[0].log_odds)) return false;
+  }
+  const float value = kids[0].log_odds;
+  arenas[arena].free_block(n.children);
+  node(ref) = Node{value, kNoChildren};
+  return true;
+}
+
+void Octree::Impl::set_max_of_children(NodeRef ref) {
+  const uint8_t mask = child_mask(ref);
+  float max_value = -std::numeric_limits<float>::max();
+  for (int i = 0; i < 8; ++i)
+    if ((mask >> i) & 1) max_value = std::max(max_value, node(child(ref, i)).log_odds);
+  node(ref).log_odds = max_value;
+}
+
+void Octree::Impl::expand_node(NodeRef ref) {
+  const float value = node(ref).log_odds;
+  node(ref).children = arenas[child_arena(ref)].allocate_block(0xFF, value);
+}
+
+void Octree::Impl::clear() {
+  has_root = false;
+  root = Node{};
+  for (auto& arena : arenas) arena = detail::Arena{};
+}
+
+namespace {
+// Visits the nodes at exactly `target_depth`, as OctoMap's level-wise recursions do.
+template <class Fn>
+void for_nodes_at_depth(Octree::Impl& impl, NodeRef ref, int depth, int target_depth, Fn& fn) {
+  if (depth == target_depth) {
+    fn(ref);
+    return;
+  }
+  const uint8_t mask = impl.child_mask(ref);
+  for (int i = 0; i < 8; ++i)
+    if ((mask >> i) & 1) for_nodes_at_depth(impl, impl.child(ref, i), depth + 1, target_depth, fn);
+}
+}  // namespace
+
+void Octree::prune() {
+  if (!impl_->has_root) return;
+  for (int depth = kTreeDepth - 1; depth > 0; --depth) {
+    unsigned pruned = 0;
+    auto prune_one = [&](NodeRef ref) { pruned += impl_->prune_node(ref) ? 1 : 0; };
+    for_nodes_at_depth(*impl_, kRootRef, 0, depth, prune_one);
+    if (pruned == 0) break;  // OctoMap stops at the first level that prunes nothing
+  }
+}
+
+void Octree::expand() {
+  if (!impl_->has_root) return;
+  // Top-down: expanding a node creates children that are expanded at the next depth.
+  for (int depth = 0; depth < kTreeDepth; ++depth) {
+    auto expand_one = [&](NodeRef ref) {
+      if (!impl_->has_children(ref)) impl_->expand_node(ref);
+    };
+    for_nodes_at_depth(*impl_, kRootRef, 0, depth, expand_one);
+  }
+}
+
+void Octree::to_max_likelihood() {
+  if (!impl_->has_root) return;
+  auto to_ml = [&](NodeRef ref) {
+    float& value = impl_->node(ref).log_odds;
+    value = is_occupied(value) ? params_.clamp_max : params_.clamp_min;
+  };
+  // Every node's value is replaced from its own value, so the visiting order is free.
+  for (int depth = kTreeDepth; depth >= 0; --depth) for_nodes_at_depth(*impl_, kRootRef, 0, depth, to_ml);
+}
+
+namespace {
+void update_inner_recursive(Octree::Impl& impl, NodeRef ref) {
+  if (!impl.has_children(ref)) return;
+  const uint8_t mask = impl.child_mask(ref);
+  for (int i = 0; i < 8; ++i)
+    if ((mask >> i) & 1) update_inner_recursive(impl, impl.child(ref, i));
+  impl.set_max_of_children(ref);
+}
+}  // namespace
+
+void Octree::update_inner_occupancy() {
+  if (impl_->has_root) update_inner_recursive(*impl_, kRootRef);
+}
+
+namespace {
+void copy_from_octomap(const octomap::OcTree& source, const octomap::OcTreeNode* from,
+                       Octree::Impl& impl, NodeRef to) {
+  impl.node(to).log_odds = from->getLogOdds();
+  if (!source.nodeHasChildren(from)) return;
+  uint8_t mask = 0;
+  for (unsigned i = 0; i < 8; ++i)
+    if (source.nodeChildExists(from, i)) mask |= static_cast<uint8_t>(1u << i);
+  impl.node(to).children = impl.arenas[Octree::Impl::child_arena(to)].allocate_block(mask, 0.0f);
+  for (unsigned i = 0; i < 8; ++i)
+    if ((mask >> i) & 1) copy_from_octomap(source, source.getNodeChild(from, i), impl, impl.child(to, i));
+}
+}  // namespace
+
+Octree Octree::from_octomap(const octomap::OcTree& source) {
+  LogOddsParams params;
+  params.hit = source.getProbHitLog();
+  params.miss = source.getProbMissLog();
+  params.clamp_min = source.getClampingThresMinLog();
+  params.clamp_max = source.getClampingThresMaxLog();
+  params.occupied = source.getOccupancyThresLog();
+  Octree tree(source.getResolution(), params);
+  if (source.getRoot() != nullptr) {
+    tree.impl_->has_root = true;
+    copy_from_octomap(source, source.getRoot(), *tree.impl_, kRootRef);
+  }
+  return tree;
+}
+
+namespace {
+// OcTree has setters for probabilities only; the log-odds must be set as they are.
+struct OcTreeWithLogOdds : octomap::OcTree {
+  OcTreeWithLogOdds(double resolution_m, const LogOddsParams& params) : OcTree(resolution_m) {
+    prob_hit_log = params.hit;
+    prob_miss_log = params.miss;
+    clamping_thres_min = params.clamp_min;
+    clamping_thres_max = params.clamp_max;
+    occ_prob_thres_log = params.occupied;
+  }
+};
+}  // namespace
+
+std::unique_ptr<octomap::OcTree> Octree::to_octomap() const {
+  std::unique_ptr<octomap::OcTree> tree = std::make_unique<OcTreeWithLogOdds>(resolution_m_, params_);
+  if (!impl_->has_root) return tree;
+  // OcTree builds nodes only from its own stream format: hand it the .ot node data.
+  std::stringstream nodes;
+  for_each_node_preorder([&](const PreorderNode& n) {
+    nodes.write(reinterpret_cast<const char*>(&n.log_odds), sizeof(float));
+    nodes.put(static_cast<char>(n.child_mask));
+  });
+  tree->readData(nodes);
+  return tree;
+}
+
+}  // namespace octoray

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Private layout of octoray::Octree, shared by the files that implement it.
+#pragma once
+
+#include <octoray/octree.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace octoray::detail {
+
+inline constexpr uint32_t kNoChildren = 0xFFFFFFFFu;
+inline constexpr uint32_t kRootArena = 9;  ///< NodeRef::arena of the root node
+inline constexpr uint32_t kTopArena = 8;   ///< holds the root's own child block
+
+struct Node {
+  float log_odds = 0.0f;
+  uint32_t children = kNoChildren;  ///< block index in the child arena
+};
+
+/// Blocks of 8 sibling nodes with a mask of which siblings exist; freed blocks are reused.
+struct Arena {
+  std::vector<Node> nodes;
+  std::vector<uint8_t> masks;
+  std::vector<uint32_t> free_blocks;
+
+  uint32_t allocate_block(uint8_t mask, float log_odds) {
+    uint32_t block;
+    if (!free_blocks.empty()) {
+      block = free_blocks.back();
+      free_blocks.pop_back();
+    } else {
+      block = static_cast<uint32_t>(masks.size());
+      masks.push_back(0);
+      nodes.resize(nodes.size() + 8);
+    }
+    masks[block] = mask;
+    for (int i = 0; i < 8; ++i) nodes[block * 8 + i] = Node{log_odds, kNoChildren};
+    return block;
+  }
+  void free_block(uint32_t block) {
+    masks[block] = 0;
+    free_blocks.push_back(block);
+  }
+  std::size_t memory_bytes() const {
+    return nodes.capacity() * sizeof(Node) + masks.capacity() + free_blocks.capacity() * 4;
+  }
+};
+
+}  // namespace octoray::detail
+
+namespace octoray {
+
+struct Octree::Impl {
+  bool has_root = false;
+  detail::Node root;
+  /// 0-7: the subtrees below each of the root's children; 8: the root's child block.
+  detail::Arena arenas[9];
+
+  /// Arena that holds the children of `ref`.
+  static uint32_t child_arena(NodeRef ref) {
+    if (ref.arena == detail::kRootArena) return detail::kTopArena;
+    if (ref.arena == detail::kTopArena) return ref.index;
+    return ref.arena;
+  }
+  detail::Node& node(NodeRef ref) {
+    return ref.arena == detail::kRootArena ? root : arenas[ref.arena].nodes[ref.index];
+  }
+  const detail::Node& node(NodeRef ref) const {
+    return ref.arena == detail::kRootArena ? root : arenas[ref.arena].nodes[ref.index];
+  }
+  uint8_t child_mask(NodeRef ref) const {
+    const detail::Node& n = node(ref);
+    return n.children == detail::kNoChildren ? 0 : arenas[child_arena(ref)].masks[n.children];
+  }
+  NodeRef child(NodeRef ref, int i) const {
+    return NodeRef{child_arena(ref), node(ref).children * 8 + static_cast<uint32_t>(i)};
+  }
+  bool has_children(NodeRef ref) const { return node(ref).children != detail::kNoChildren; }
+
+  /// OctoMap's pruneNode: collapses 8 equal leaf children into `ref`.
+  bool prune_node(NodeRef ref);
+  /// OctoMap's updateOccupancyChildren: the max of the existing children.
+  void set_max_of_children(NodeRef ref);
+  /// OctoMap's expandNode: 8 children holding copies of the node's value.
+  void expand_node(NodeRef ref);
+  void clear();
+};
+
+}  // namespace octoray

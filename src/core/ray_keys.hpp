@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Stage 1, the specification: OctoMap's computeRayKeys and computeUpdate for one point,
+// step for step in the same float and double arithmetic (see design.md section 2).
+#pragma once
+
+#include <octoray/key.hpp>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace octoray::detail {
+
+struct TraversalParams {
+  double resolution_m = 0.1;
+  double inverse_resolution = 10.0;  ///< 1.0 / resolution_m, as OctoMap multiplies by it
+  double max_range_m = -1.0;         ///< negative: unlimited
+};
+
+inline TraversalParams make_traversal_params(double resolution_m, double max_range_m) {
+  return TraversalParams{resolution_m, 1.0 / resolution_m, max_range_m};
+}
+
+inline std::optional<Key> point_to_key(const Eigen::Vector3f& p, double inverse_resolution) {
+  const auto x = coord_to_key(p.x(), inverse_resolution);
+  const auto y = coord_to_key(p.y(), inverse_resolution);
+  const auto z = coord_to_key(p.z(), inverse_resolution);
+  if (!x || !y || !z) return std::nullopt;
+  return Key{*x, *y, *z};
+}
+
+/// octomath::Vector3::norm(): the squares summed in float, the root taken in double.
+inline double octomap_norm(const Eigen::Vector3f& v) {
+  const float squared = v.x() * v.x() + v.y() * v.y() + v.z() * v.z();
+  return std::sqrt(static_cast<double>(squared));
+}
+
+/// Calls `emit_free(key)` for each free key of the ray, origin voxel first; false when the
+/// origin or the end lies outside the key range (OctoMap then drops the whole ray).
+template <class EmitFree>
+bool compute_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
+                      const TraversalParams& tp, EmitFree&& emit_free) {
+  const auto key_origin = point_to_key(origin, tp.inverse_resolution);
+  const auto key_end = point_to_key(end, tp.inverse_resolution);
+  if (!key_origin || !key_end) return false;
+  if (*key_origin == *key_end) return true;
+  emit_free(*key_origin);
+
+  Eigen::Vector3f direction = end - origin;
+  const float length = static_cast<float>(octomap_norm(direction));
+  direction /= length;
+
+  int step[3];
+  double t_max[3];
+  double t_delta[3];
+  uint16_t current[3] = {key_origin->x, key_origin->y, key_origin->z};
+  const uint16_t target[3] = {key_end->x, key_end->y, key_end->z};
+  for (int i = 0; i < 3; ++i) {
+    step[i] = direction[i] > 0.0f ? 1 : (direction[i] < 0.0f ? -1 : 0);
+    if (step[i] != 0) {
+      double voxel_border = key_to_coord(current[i], tp.resolution_m);
+      voxel_border += static_cast<float>(step[i] * tp.resolution_m * 0.5);
+      t_max[i] = (voxel_border - origin[i]) / direction[i];
+      t_delta[i] = tp.resolution_m / std::fabs(direction[i]);
+    } else {
+      t_max[i] = std::numeric_limits<double>::max();
+      t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+
+  while (true) {
+    int dim;
+    if (t_max[0] < t_max[1]) dim = t_max[0] < t_max[2] ? 0 : 2;
+    else dim = t_max[1] < t_max[2] ? 1 : 2;
+    current[dim] = static_cast<uint16_t>(current[dim] + step[dim]);
+    t_max[dim] += t_delta[dim];
+    if (current[0] == target[0] && current[1] == target[1] && current[2] == target[2]) return true;
+    // Rounding can carry the walk past the end voxel: stop once beyond the ray's length.
+    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return true;
+    emit_free(Key{current[0], current[1], current[2]});
+  }
+}
+
+/// What one point of a scan contributes, as OccupancyOcTreeBase::computeUpdate.
+enum class RayResult { traced, dropped };
+
+template <class EmitFree, class EmitOccupied>
+RayResult trace_point(const Eigen::Vector3f& origin, const Eigen::Vector3f& point,
+                      const TraversalParams& tp, EmitFree&& emit_free, EmitOccupied&& emit_occupied) {
+  const Eigen::Vector3f offset = point - origin;
+  if (tp.max_range_m < 0.0 || octomap_norm(offset) <= tp.max_range_m) {
+    const bool traced = compute_ray_keys(origin, point, tp, emit_free);
+    if (const auto key = point_to_key(point, tp.inverse_resolution)) emit_occupied(*key);
+    return traced ? RayResult::traced : RayResult::dropped;
+  }
+  // Vector3::normalized(): divide by the float-cast double norm.
+  Eigen::Vector3f direction = offset;
+  const double norm = octomap_norm(offset);
+  if (norm > 0) direction /= static_cast<float>(norm);
+  const Eigen::Vector3f new_end = origin + direction * static_cast<float>(tp.max_range_m);
+  return compute_ray_keys(origin, new_end, tp, emit_free) ? RayResult::traced : RayResult::dropped;
+}
+
+}  // namespace octoray::detail

@@ -1,0 +1,212 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// OctoMap's .ot and .bt files, byte for byte as OcTree::write and OcTree::writeBinary.
+#include "io/atomic_file.hpp"
+
+#include <octoray/io.hpp>
+
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace octoray {
+
+namespace {
+
+const char* const kOtFirstLine = "# Octomap OcTree file";
+const char* const kBtFirstLine = "# Octomap OcTree binary file";
+const char* const kCommentLines =
+    "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n";
+
+void write_header(std::ostream& out, const char* first_line, std::size_t node_count, double resolution_m) {
+  out << first_line << kCommentLines;
+  out << "id OcTree\n";
+  out << "size " << node_count << "\n";
+  out << "res " << resolution_m << "\n";
+  out << "data\n";
+}
+
+/// 2 bits a child, children 0-3 then 4-7: free leaf 01, occupied leaf 10, inner 11.
+void write_binary_node(std::ostream& out, const Octree& tree, NodeRef node) {
+  uint8_t bytes[2] = {0, 0};
+  for (int i = 0; i < 8; ++i) {
+    if (!tree.child_exists(node, i)) continue;
+    const NodeRef child = tree.child(node, i);
+    unsigned bits;
+    if (tree.has_children(child)) bits = 3;
+    else bits = tree.is_occupied(tree.log_odds(child)) ? 2 : 1;
+    bytes[i / 4] |= static_cast<uint8_t>(bits << (2 * (i % 4)));
+  }
+  out.write(reinterpret_cast<const char*>(bytes), 2);
+  for (int i = 0; i < 8; ++i) {
+    if (tree.child_exists(node, i) && tree.has_children(tree.child(node, i)))
+      write_binary_node(out, tree, tree.child(node, i));
+  }
+}
+
+}  // namespace
+
+void write_ot(const Octree& tree, const std::filesystem::path& path) {
+  detail::write_atomically(path, [&](std::ostream& out) {
+    write_header(out, kOtFirstLine, tree.node_count(), tree.resolution_m());
+    tree.for_each_node_preorder([&](const PreorderNode& node) {
+      out.write(reinterpret_cast<const char*>(&node.log_odds), sizeof(float));
+      out.put(static_cast<char>(node.child_mask));
+    });
+  });
+}
+
+void write_bt(const Octree& tree, const std::filesystem::path& path) {
+  // writeBinary converts to max-likelihood and prunes first; do it on a copy.
+  Octree ml = tree;
+  ml.to_max_likelihood();
+  ml.prune();
+  detail::write_atomically(path, [&](std::ostream& out) {
+    write_header(out, kBtFirstLine, ml.node_count(), ml.resolution_m());
+    if (const auto root = ml.root()) write_binary_node(out, ml, *root);
+  });
+}
+
+void write_tree(const Octree& tree, const std::filesystem::path& path) {
+  const std::string extension = path.extension().string();
+  if (extension == ".bt") write_bt(tree, path);
+  else if (extension == ".ot") write_ot(tree, path);
+  else throw IoError(path.string() + ": unknown octree extension '" + extension + "' (use .ot or .bt)");
+}
+
+namespace {
+
+struct Header {
+  std::string id;
+  std::size_t size = 0;
+  double resolution_m = 0.0;
+  bool has_size = false, has_res = false;
+};
+
+Header read_header(std::istream& in, const std::string& name) {
+  Header header;
+  std::string line;
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string token;
+    fields >> token;
+    if (token == "data") {
+      if (header.id.empty() || !header.has_size || !header.has_res)
+        throw IoError(name + ":" + std::to_string(line_number) + ": header lacks id, size or res");
+      if (header.id != "OcTree")
+        throw IoError(name + ":" + std::to_string(line_number) + ": tree type '" + header.id +
+                      "' is not OcTree");
+      if (!(header.resolution_m > 0.0))
+        throw IoError(name + ":" + std::to_string(line_number) + ": resolution must be > 0");
+      return header;
+    }
+    bool ok = true;
+    if (token == "id") ok = static_cast<bool>(fields >> header.id);
+    else if (token == "size") ok = header.has_size = static_cast<bool>(fields >> header.size);
+    else if (token == "res") ok = header.has_res = static_cast<bool>(fields >> header.resolution_m);
+    else throw IoError(name + ":" + std::to_string(line_number) + ": unknown header line '" + line + "'");
+    if (!ok) throw IoError(name + ":" + std::to_string(line_number) + ": bad value in '" + line + "'");
+  }
+  throw IoError(name + ": header ends before its 'data' line");
+}
+
+/// Reads bytes and names the offset of a short read.
+class ByteReader {
+ public:
+  ByteReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {}
+  void read(void* out, std::size_t bytes) {
+    const auto offset = in_.tellg();
+    if (!in_.read(static_cast<char*>(out), static_cast<std::streamsize>(bytes)))
+      throw IoError(name_ + ": truncated: node data ends at byte " + std::to_string(static_cast<long long>(offset)));
+  }
+  std::istream& stream() { return in_; }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::istream& in_;
+  std::string name_;
+};
+
+void expect_end(ByteReader& reader, const Octree& tree, std::size_t header_size) {
+  if (tree.node_count() != header_size)
+    throw IoError(reader.name() + ": header says size " + std::to_string(header_size) + " but the data holds " +
+                  std::to_string(tree.node_count()) + " nodes");
+  if (reader.stream().peek() != std::char_traits<char>::eof())
+    throw IoError(reader.name() + ": unexpected bytes after the node data at byte " +
+                  std::to_string(static_cast<long long>(reader.stream().tellg())));
+}
+
+/// Reads the 2-byte records of a .bt subtree into pre-order nodes; inner values are set later.
+void read_binary_node(ByteReader& reader, const LogOddsParams& params, std::vector<PreorderNode>& nodes,
+                      std::size_t self, int depth) {
+  if (depth >= kTreeDepth) throw IoError(reader.name() + ": inner node below the finest tree level");
+  uint8_t bytes[2];
+  reader.read(bytes, 2);
+  std::vector<std::pair<int, unsigned>> children;
+  uint8_t mask = 0;
+  for (int i = 0; i < 8; ++i) {
+    const unsigned bits = (bytes[i / 4] >> (2 * (i % 4))) & 3u;
+    if (bits == 0) continue;
+    mask |= static_cast<uint8_t>(1u << i);
+    children.emplace_back(i, bits);
+  }
+  nodes[self].child_mask = mask;
+  for (const auto& [index, bits] : children) {
+    nodes.push_back(PreorderNode{bits == 2 ? params.clamp_max : params.clamp_min, 0});
+    if (bits == 3) read_binary_node(reader, params, nodes, nodes.size() - 1, depth + 1);
+  }
+}
+
+Octree from_nodes(double resolution_m, const LogOddsParams& params, const std::vector<PreorderNode>& nodes) {
+  std::size_t next = 0;
+  return Octree::from_preorder(resolution_m, params, [&] { return nodes.at(next++); });
+}
+
+}  // namespace
+
+Octree read_tree(const std::filesystem::path& path, const LogOddsParams& params) {
+  const std::string name = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(name + ": cannot open");
+  std::string first_line;
+  std::getline(in, first_line);
+  if (!first_line.empty() && first_line.back() == '\r') first_line.pop_back();
+  const bool binary = first_line.rfind(kBtFirstLine, 0) == 0;
+  if (!binary && first_line.rfind(kOtFirstLine, 0) != 0)
+    throw IoError(name + ":1: not an OctoMap file (first line '" + first_line.substr(0, 60) + "')");
+  const Header header = read_header(in, name);
+  ByteReader reader(in, name);
+  // An empty tree is written as a header alone.
+  if (in.peek() == std::char_traits<char>::eof()) {
+    if (header.size != 0)
+      throw IoError(name + ": header says size " + std::to_string(header.size) + " but there is no node data");
+    return Octree(header.resolution_m, params);
+  }
+
+  if (!binary) {
+    Octree tree = Octree::from_preorder(header.resolution_m, params, [&] {
+      PreorderNode node;
+      reader.read(&node.log_odds, sizeof(float));
+      reader.read(&node.child_mask, 1);
+      return node;
+    });
+    expect_end(reader, tree, header.size);
+    return tree;
+  }
+
+  std::vector<PreorderNode> nodes{PreorderNode{params.clamp_max, 0}};
+  read_binary_node(reader, params, nodes, 0, 0);
+  Octree tree = from_nodes(header.resolution_m, params, nodes);
+  // As OcTree::readBinaryNode: inner nodes take the max of their children, the root
+  // stays at clamp_max.
+  tree.update_inner_occupancy();
+  tree.set_log_odds(*tree.root(), params.clamp_max);
+  expect_end(reader, tree, header.size);
+  return tree;
+}
+
+}  // namespace octoray

@@ -1,0 +1,1 @@
+target_sources(octoray PRIVATE tbb_stage.cpp)

@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(octoray_test_support STATIC support/octomap_oracle.cpp)
+target_include_directories(octoray_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(octoray_test_support PUBLIC octoray::octoray GTest::gtest GTest::gtest_main)
+target_compile_definitions(octoray_test_support PUBLIC OCTORAY_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_options(octoray_test_support PUBLIC -ffp-contract=off)
+
+# octoray_add_test(NAME source...) : one GoogleTest binary, its tests registered with ctest.
+function(octoray_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE octoray_test_support TBB::tbb)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+octoray_add_test(octree_test octree_test.cpp)
+octoray_add_test(exactness_test exactness_test.cpp)
