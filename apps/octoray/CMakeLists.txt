@@ -1,1 +1,1 @@
-
+# The CLI: subcommands are registered in main.cpp (see commands.hpp).

@@ -1,0 +1,19 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Each subcommand lives in its own file and registers itself on the CLI here.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace octoray::cli {
+
+/// Exit codes of every subcommand.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitDiffers = 1;   ///< compare: the trees differ
+inline constexpr int kExitBadInput = 2;  ///< bad input, bad arguments or a failed write
+
+/// Adds `map` to `app`; the callback runs the command and sets `exit_code`.
+void add_map_command(CLI::App& app, int& exit_code);
+void add_info_command(CLI::App& app, int& exit_code);
+void add_compare_command(CLI::App& app, int& exit_code);
+
+}  // namespace octoray::cli

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "commands.hpp"
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"octoray: OctoMap-exact parallel occupancy mapping"};
+  app.require_subcommand(1);
+  int exit_code = octoray::cli::kExitOk;
+  octoray::cli::add_map_command(app, exit_code);
+  octoray::cli::add_info_command(app, exit_code);
+  octoray::cli::add_compare_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : octoray::cli::kExitBadInput;
+  }
+  return exit_code;
+}
