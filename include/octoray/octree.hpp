@@ -34,8 +34,8 @@ struct NodeHit {
   int depth = 0;
 };
 
-/// @brief A leaf (a node without children) of the tree: its key at the finest level
-/// (the low 16 - depth bits are zero), its depth and its log-odds.
+/// @brief A leaf (a node without children) of the tree: the finest-level key at its
+/// centre (as OctoMap's leaf iterator reports it), its depth and its log-odds.
 struct Leaf {
   Key key;
   int depth = kTreeDepth;

@@ -84,6 +84,11 @@ template <class Visit>
 void visit_leaves(const Octree::Impl& impl, NodeRef ref, int depth, Key key, Visit& visit) {
   const uint8_t mask = impl.child_mask(ref);
   if (mask == 0) {
+    // `key` is the node's lower corner; OctoMap names a node by the voxel at its centre.
+    if (depth < kTreeDepth) {
+      const auto half = static_cast<uint16_t>(1u << (kTreeDepth - 1 - depth));
+      key = Key{uint16_t(key.x | half), uint16_t(key.y | half), uint16_t(key.z | half)};
+    }
     visit(Leaf{key, depth, impl.node(ref).log_odds});
     return;
   }
@@ -167,9 +172,11 @@ std::optional<Bounds> Octree::metric_bounds() const {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::max());
   Eigen::Vector3d hi = -lo;
   for_each_leaf([&](const Leaf& leaf) {
-    const double size_m = resolution_m_ * static_cast<double>(1 << (kTreeDepth - leaf.depth));
+    const int size_keys = 1 << (kTreeDepth - leaf.depth);
+    const double size_m = resolution_m_ * size_keys;
     for (int axis = 0; axis < 3; ++axis) {
-      const double low_m = (static_cast<int>(leaf.key[axis]) - kTreeMaxVal) * resolution_m_;
+      const int low_key = leaf.key[axis] & ~(size_keys - 1);
+      const double low_m = (low_key - kTreeMaxVal) * resolution_m_;
       lo[axis] = std::min(lo[axis], low_m);
       hi[axis] = std::max(hi[axis], low_m + size_m);
     }

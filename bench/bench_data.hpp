@@ -1,0 +1,22 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Scans and measurements shared by the benchmarks.
+#pragma once
+
+#include <octoray/config.hpp>
+#include <octoray/scan.hpp>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace octoray::bench {
+
+/// The bundled Ouster scans, posed as graph2tree poses them.
+const std::vector<Scan>& ouster_scans();
+
+/// Bytes currently allocated through malloc (mallinfo2), to measure a map's heap.
+std::size_t heap_bytes_in_use();
+
+MapConfig config_at(double resolution_m, double max_range_m);
+
+}  // namespace octoray::bench
