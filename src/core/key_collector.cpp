@@ -10,34 +10,46 @@ namespace octoray::detail {
 namespace {
 constexpr std::size_t kInitialSlots = 1 << 12;
 
-std::size_t slot_of(uint64_t brick_code, std::size_t slot_mask) {
-  return static_cast<std::size_t>((brick_code * 0x9E3779B97F4A7C15ull) >> 20) & slot_mask;
+std::size_t slot_of(uint64_t packed, std::size_t slot_mask) {
+  return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ull) >> 20) & slot_mask;
+}
+
+uint64_t brick_code_of(uint64_t packed) {
+  const Key brick{uint16_t(packed & 0x1FFF), uint16_t((packed >> 13) & 0x1FFF), uint16_t(packed >> 26)};
+  return morton_code(brick);
 }
 }  // namespace
+
+const std::array<uint16_t, 512> KeyCollector::kLocalMorton = [] {
+  std::array<uint16_t, 512> table{};
+  for (unsigned i = 0; i < 512; ++i)
+    table[i] = static_cast<uint16_t>(morton_code(Key{uint16_t(i & 7), uint16_t((i >> 3) & 7), uint16_t(i >> 6)}));
+  return table;
+}();
 
 KeyCollector::KeyCollector() : slots_(kInitialSlots, 0), slot_brick_(kInitialSlots, 0) {}
 
 void KeyCollector::clear() {
   std::fill(slots_.begin(), slots_.end(), 0);
-  brick_codes_.clear();
+  brick_packed_.clear();
   bricks_.clear();
-  last_code_ = ~uint64_t{0};
+  last_packed_ = ~uint64_t{0};
 }
 
 std::size_t KeyCollector::memory_bytes() const {
   return slots_.capacity() * sizeof(uint64_t) + slot_brick_.capacity() * sizeof(uint32_t) +
-         brick_codes_.capacity() * sizeof(uint64_t) + bricks_.capacity() * sizeof(Brick);
+         brick_packed_.capacity() * sizeof(uint64_t) + bricks_.capacity() * sizeof(Brick);
 }
 
-uint32_t KeyCollector::find_or_insert(uint64_t brick_code) {
+uint32_t KeyCollector::find_or_insert(uint64_t packed) {
   const std::size_t mask = slots_.size() - 1;
-  for (std::size_t slot = slot_of(brick_code, mask);; slot = (slot + 1) & mask) {
-    if (slots_[slot] == brick_code + 1) return slot_brick_[slot];
+  for (std::size_t slot = slot_of(packed, mask);; slot = (slot + 1) & mask) {
+    if (slots_[slot] == packed + 1) return slot_brick_[slot];
     if (slots_[slot] == 0) {
       const auto index = static_cast<uint32_t>(bricks_.size());
-      slots_[slot] = brick_code + 1;
+      slots_[slot] = packed + 1;
       slot_brick_[slot] = index;
-      brick_codes_.push_back(brick_code);
+      brick_packed_.push_back(packed);
       bricks_.emplace_back();
       if (2 * bricks_.size() > slots_.size()) grow();  // keep the load under one half
       return index;
@@ -50,10 +62,10 @@ void KeyCollector::grow() {
   slots_.assign(size, 0);
   slot_brick_.assign(size, 0);
   const std::size_t mask = size - 1;
-  for (uint32_t index = 0; index < brick_codes_.size(); ++index) {
-    std::size_t slot = slot_of(brick_codes_[index], mask);
+  for (uint32_t index = 0; index < brick_packed_.size(); ++index) {
+    std::size_t slot = slot_of(brick_packed_[index], mask);
     while (slots_[slot] != 0) slot = (slot + 1) & mask;
-    slots_[slot] = brick_codes_[index] + 1;
+    slots_[slot] = brick_packed_[index] + 1;
     slot_brick_[slot] = index;
   }
 }
@@ -71,11 +83,18 @@ void emit_brick_updates(uint64_t brick_code, const KeyCollector::Brick& brick, s
   }
 }
 
+std::vector<uint64_t> KeyCollector::brick_codes() const {
+  std::vector<uint64_t> codes(brick_packed_.size());
+  for (std::size_t i = 0; i < codes.size(); ++i) codes[i] = brick_code_of(brick_packed_[i]);
+  return codes;
+}
+
 void KeyCollector::extract_sorted(std::vector<VoxelUpdate>& out) const {
-  std::vector<uint32_t> order(brick_codes_.size());
+  const std::vector<uint64_t> codes = brick_codes();
+  std::vector<uint32_t> order(codes.size());
   std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return brick_codes_[a] < brick_codes_[b]; });
-  for (uint32_t index : order) emit_brick_updates(brick_codes_[index], bricks_[index], out);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return codes[a] < codes[b]; });
+  for (uint32_t index : order) emit_brick_updates(codes[index], bricks_[index], out);
 }
 
 }  // namespace octoray::detail

@@ -69,16 +69,24 @@ bool compute_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
     }
   }
 
+  // The walk in scalars: an array indexed by `dim` would go through memory every step.
+  uint16_t x = current[0], y = current[1], z = current[2];
+  double t_x = t_max[0], t_y = t_max[1], t_z = t_max[2];
   while (true) {
-    int dim;
-    if (t_max[0] < t_max[1]) dim = t_max[0] < t_max[2] ? 0 : 2;
-    else dim = t_max[1] < t_max[2] ? 1 : 2;
-    current[dim] = static_cast<uint16_t>(current[dim] + step[dim]);
-    t_max[dim] += t_delta[dim];
-    if (current[0] == target[0] && current[1] == target[1] && current[2] == target[2]) return true;
+    if (t_x < t_y && t_x < t_z) {
+      x = static_cast<uint16_t>(x + step[0]);
+      t_x += t_delta[0];
+    } else if (!(t_x < t_y) && t_y < t_z) {
+      y = static_cast<uint16_t>(y + step[1]);
+      t_y += t_delta[1];
+    } else {
+      z = static_cast<uint16_t>(z + step[2]);
+      t_z += t_delta[2];
+    }
+    if (x == target[0] && y == target[1] && z == target[2]) return true;
     // Rounding can carry the walk past the end voxel: stop once beyond the ray's length.
-    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > length) return true;
-    emit_free(Key{current[0], current[1], current[2]});
+    if (std::min(std::min(t_x, t_y), t_z) > length) return true;
+    emit_free(Key{x, y, z});
   }
 }
 
