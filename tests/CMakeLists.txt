@@ -18,3 +18,8 @@ endfunction()
 octoray_add_test(octree_test octree_test.cpp)
 octoray_add_test(exactness_test exactness_test.cpp)
 octoray_add_test(batch_update_test batch_update_test.cpp)
+
+# Fine resolutions take OctoMap minutes and gigabytes: run with `ctest -L long`.
+add_executable(exactness_long_test exactness_long_test.cpp)
+target_link_libraries(exactness_long_test PRIVATE octoray_test_support)
+gtest_discover_tests(exactness_long_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 3600 LABELS long)
