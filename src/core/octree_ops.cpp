@@ -24,7 +24,7 @@ bool Octree::Impl::prune_node(NodeRef ref) {
   if (n.children == kNoChildren) return false;
   const uint32_t arena = child_arena(ref);
   if (arenas[arena].masks[n.children] != 0xFF) return false;
-  const Node* kids = &arenas[arena].nodes[n.children * 8];
+  const Node* kids = arenas[arena].block_nodes(n.children);
   for (int i = 0; i < 8; ++i) {
     // float == as OcTreeNode::operator== compares, so -0.0f equals 0.0f there too.
     if (kids[i].children != kNoChildren || !(kids[i].log_odds == kids[0].log_odds)) return false;

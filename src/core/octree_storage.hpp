@@ -19,10 +19,22 @@ struct Node {
 };
 
 /// Blocks of 8 sibling nodes with a mask of which siblings exist; freed blocks are reused.
+/// Blocks live in chunks of a fixed size: growing copies at most the last chunk, never
+/// the whole tree, and a small tree keeps a small last chunk.
 struct Arena {
-  std::vector<Node> nodes;
+  static constexpr uint32_t kChunkShift = 12;  ///< 4096 blocks = 256 KiB a chunk
+  static constexpr uint32_t kChunkBlocks = 1u << kChunkShift;
+
+  std::vector<std::vector<Node>> chunks;
   std::vector<uint8_t> masks;
   std::vector<uint32_t> free_blocks;
+
+  Node* block_nodes(uint32_t block) { return chunks[block >> kChunkShift].data() + (block & (kChunkBlocks - 1)) * 8; }
+  const Node* block_nodes(uint32_t block) const {
+    return chunks[block >> kChunkShift].data() + (block & (kChunkBlocks - 1)) * 8;
+  }
+  Node& node(uint32_t index) { return block_nodes(index >> 3)[index & 7]; }
+  const Node& node(uint32_t index) const { return block_nodes(index >> 3)[index & 7]; }
 
   uint32_t allocate_block(uint8_t mask, float log_odds) {
     uint32_t block;
@@ -32,10 +44,12 @@ struct Arena {
     } else {
       block = static_cast<uint32_t>(masks.size());
       masks.push_back(0);
-      nodes.resize(nodes.size() + 8);
+      if ((block >> kChunkShift) >= chunks.size()) chunks.emplace_back().reserve(8 * 64);
+      chunks.back().resize(chunks.back().size() + 8);
     }
     masks[block] = mask;
-    for (int i = 0; i < 8; ++i) nodes[block * 8 + i] = Node{log_odds, kNoChildren};
+    Node* nodes = block_nodes(block);
+    for (int i = 0; i < 8; ++i) nodes[i] = Node{log_odds, kNoChildren};
     return block;
   }
   void free_block(uint32_t block) {
@@ -43,7 +57,10 @@ struct Arena {
     free_blocks.push_back(block);
   }
   std::size_t memory_bytes() const {
-    return nodes.capacity() * sizeof(Node) + masks.capacity() + free_blocks.capacity() * 4;
+    std::size_t bytes = chunks.capacity() * sizeof(std::vector<Node>) + masks.capacity() +
+                        free_blocks.capacity() * sizeof(uint32_t);
+    for (const auto& chunk : chunks) bytes += chunk.capacity() * sizeof(Node);
+    return bytes;
   }
 };
 
@@ -64,10 +81,10 @@ struct Octree::Impl {
     return ref.arena;
   }
   detail::Node& node(NodeRef ref) {
-    return ref.arena == detail::kRootArena ? root : arenas[ref.arena].nodes[ref.index];
+    return ref.arena == detail::kRootArena ? root : arenas[ref.arena].node(ref.index);
   }
   const detail::Node& node(NodeRef ref) const {
-    return ref.arena == detail::kRootArena ? root : arenas[ref.arena].nodes[ref.index];
+    return ref.arena == detail::kRootArena ? root : arenas[ref.arena].node(ref.index);
   }
   uint8_t child_mask(NodeRef ref) const {
     const detail::Node& n = node(ref);
