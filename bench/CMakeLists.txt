@@ -6,3 +6,7 @@ target_compile_definitions(octoray_bench_data PRIVATE OCTORAY_BENCH_DATA_DIR="${
 
 add_executable(octoray_insert_bench insert_bench.cpp)
 target_link_libraries(octoray_insert_bench PRIVATE octoray_bench_data benchmark::benchmark)
+
+add_executable(octoray_stage_bench stage_bench.cpp)
+target_include_directories(octoray_stage_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(octoray_stage_bench PRIVATE octoray_bench_data benchmark::benchmark)
