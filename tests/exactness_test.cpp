@@ -96,10 +96,19 @@ TEST_P(ExactnessTest, DegenerateRaysAndKeyRange) {
       {-edge - 1.0f, 0.0f, 0.0f},    // outside
       {1e30f, 0.0f, 0.0f},           // far outside
       {3.0f, -4.0f, 12.0f},
+      // Non-finite points: skipped by octoray, and OctoMap's checks drop them too.
+      {std::numeric_limits<float>::quiet_NaN(), 1.0f, 1.0f},
+      {1.0f, std::numeric_limits<float>::infinity(), 1.0f},
+      {1.0f, 1.0f, -std::numeric_limits<float>::infinity()},
   };
   expect_same_as_octomap({scan}, config_at(res, -1.0));
   expect_same_as_octomap({scan}, config_at(res, 0.0));   // max range 0: only cut rays
   expect_same_as_octomap({scan}, config_at(res, 5.0));
+
+  Mapper mapper(config_at(res, -1.0), MapperOptions{GetParam(), 0});
+  mapper.insert(scan);
+  EXPECT_EQ(mapper.stats().non_finite_points, 3u);
+  EXPECT_EQ(mapper.stats().dropped_rays, 3u);  // the three end points outside the key range
 }
 
 TEST_P(ExactnessTest, RepeatedScansReachClampAndPrune) {
