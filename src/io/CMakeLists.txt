@@ -1,3 +1,6 @@
 target_sources(octoray PRIVATE
   atomic_file.cpp
-  octree_files.cpp)
+  binary_file.cpp
+  octree_files.cpp
+  pose_files.cpp
+  text_numbers.cpp)

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "io/text_numbers.hpp"
+
+#include <charconv>
+
+namespace octoray::detail {
+
+namespace {
+
+template <typename T>
+std::optional<T> parse_number(std::string_view token) {
+  // from_chars rejects the '+' that printf-style writers may emit.
+  if (token.size() > 1 && token.front() == '+' && token[1] != '-') token.remove_prefix(1);
+  T value{};
+  const char* end = token.data() + token.size();
+  const auto [stop, error] = std::from_chars(token.data(), end, value);
+  // Out-of-range decimal input (1e999) is a malformed number here, not Inf.
+  if (error != std::errc() || stop != end || token.empty()) return std::nullopt;
+  return value;
+}
+
+}  // namespace
+
+std::optional<float> parse_float(std::string_view token) { return parse_number<float>(token); }
+std::optional<double> parse_double(std::string_view token) { return parse_number<double>(token); }
+
+void split_fields(std::string_view line, std::vector<std::string_view>& fields) {
+  fields.clear();
+  std::size_t start = 0;
+  while (start < line.size()) {
+    start = line.find_first_not_of(" \t\r", start);
+    if (start == std::string_view::npos) break;
+    std::size_t stop = line.find_first_of(" \t\r", start);
+    if (stop == std::string_view::npos) stop = line.size();
+    fields.push_back(line.substr(start, stop - start));
+    start = stop;
+  }
+}
+
+std::string text_place(const std::string& name, std::size_t line_number) {
+  return name + ":" + std::to_string(line_number) + ": ";
+}
+
+std::string quote_token(std::string_view token) {
+  constexpr std::size_t kMaxChars = 40;
+  std::string text(token.substr(0, kMaxChars));
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  return "'" + text + (token.size() > kMaxChars ? "...'" : "'");
+}
+
+}  // namespace octoray::detail
