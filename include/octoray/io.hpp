@@ -43,15 +43,29 @@ class ScanSource {
   virtual std::optional<std::size_t> size_hint() const { return std::nullopt; }
 };
 
-/// @brief Options for the readers that cannot tell the sensor pose from the file.
+/// @brief Options for the readers that cannot tell the sensor pose from the file
+/// (.ply, .xyz); a .graph or .bin carries its poses, and a pose_file given for one is an error.
 struct ScanSourceOptions {
-  Eigen::Vector3f origin = Eigen::Vector3f::Zero();  ///< sensor origin of .xyz/.ply scans
-  std::optional<std::filesystem::path> pose_file;    ///< 4x4 pose for a .ply scan
+  /// Sensor origin in the scan's frame (the world frame when there is no pose_file).
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+  /// Text file of a 4x4 row-major T_world_sensor (last row 0 0 0 1) applied to the points
+  /// and to `origin`, as small_gicp's T_target_source.txt.
+  std::optional<std::filesystem::path> pose_file;
 };
 
-/// @brief Opens a scan file by extension: OctoMap .graph (posed as graph2tree poses it),
-/// KITTI .bin (with poses.txt beside it), .ply (ascii or binary little endian), or .xyz
-/// text. Throws IoError naming the file when it cannot be read.
+/// @brief Opens a scan file by extension (case-insensitive), reading one scan at a time:
+/// - .graph: OctoMap's binary ScanGraph, node by node, posed exactly as graph2tree poses it
+///   (octomath's float Pose6D; the edges are ignored).
+/// - .bin: one KITTI-layout scan (float32 x y z w records, sensor frame); its pose is the
+///   line of poses.txt in the same folder picked by the number the file name ends with
+///   (000003.bin: line 3, counting from 0), 12 numbers of the row-major 3x4 [R|t]
+///   sensor -> world; the origin is t. Points are posed in float as
+///   world_i = ((R_i0 x + R_i1 y) + R_i2 z) + t_i, each step rounded.
+/// - .ply: ascii or binary little endian, float or double x y z of the vertex element.
+/// - .xyz: text, "x y z" a line, further columns ignored, '#' comments and blank lines skipped.
+/// Points at exactly (0, 0, 0) in a .bin or .ply are no-returns and are dropped; NaN and
+/// Inf points are passed on (the Mapper skips and counts them). Throws IoError naming the
+/// file and the line or byte offset when the file cannot be opened or is malformed.
 std::unique_ptr<ScanSource> open_scan_source(const std::filesystem::path& path,
                                              const ScanSourceOptions& options = {});
 

@@ -1,6 +1,12 @@
 target_sources(octoray PRIVATE
   atomic_file.cpp
   binary_file.cpp
+  graph_reader.cpp
+  kitti_reader.cpp
   octree_files.cpp
+  ply_header.cpp
+  ply_reader.cpp
   pose_files.cpp
-  text_numbers.cpp)
+  scan_source.cpp
+  text_numbers.cpp
+  xyz_reader.cpp)

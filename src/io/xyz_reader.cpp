@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// One "x y z" text cloud: one point a line, further columns ignored, blank lines and
+// '#' comments skipped. The file holds no sensor pose: ScanSourceOptions gives it.
+#include "io/pose_files.hpp"
+#include "io/scan_readers.hpp"
+#include "io/text_numbers.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+namespace octoray::detail {
+
+namespace {
+
+class XyzSource final : public ScanSource {
+ public:
+  XyzSource(const std::filesystem::path& path, const ScanSourceOptions& options)
+      : name_(path.string()), in_(path) {
+    if (!in_) throw IoError(name_ + ": cannot open: " + std::strerror(errno));
+    if (options.pose_file) T_world_sensor_ = read_pose_matrix(*options.pose_file);
+    origin_world_ = T_world_sensor_ ? T_world_sensor_->apply(options.origin) : options.origin;
+  }
+
+  std::optional<Scan> next() override {
+    if (done_) return std::nullopt;
+    done_ = true;
+    Scan scan;
+    scan.origin_world = origin_world_;
+    std::string line;
+    std::vector<std::string_view> fields;
+    for (std::size_t line_number = 1; std::getline(in_, line); ++line_number) {
+      split_fields(std::string_view(line).substr(0, line.find('#')), fields);
+      if (fields.empty()) continue;
+      const std::string place = text_place(name_, line_number);
+      if (fields.size() < 3) throw IoError(place + "expected x y z, found " + std::to_string(fields.size()) + " values");
+      Eigen::Vector3f p_sensor;
+      for (int axis = 0; axis < 3; ++axis) {
+        const auto value = parse_float(fields[axis]);
+        if (!value) throw IoError(place + "bad number " + quote_token(fields[axis]));
+        p_sensor[axis] = *value;
+      }
+      scan.points_world.push_back(T_world_sensor_ ? T_world_sensor_->apply(p_sensor) : p_sensor);
+    }
+    if (in_.bad()) throw IoError(name_ + ": read failed: " + std::strerror(errno));
+    return scan;
+  }
+
+  std::optional<std::size_t> size_hint() const override { return 1; }
+
+ private:
+  std::string name_;
+  std::ifstream in_;
+  std::optional<PoseF> T_world_sensor_;
+  Eigen::Vector3f origin_world_ = Eigen::Vector3f::Zero();
+  bool done_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<ScanSource> open_xyz_source(const std::filesystem::path& path, const ScanSourceOptions& options) {
+  return std::make_unique<XyzSource>(path, options);
+}
+
+}  // namespace octoray::detail
