@@ -48,8 +48,8 @@ class ScanSource {
 struct ScanSourceOptions {
   /// Sensor origin in the scan's frame (the world frame when there is no pose_file).
   Eigen::Vector3f origin = Eigen::Vector3f::Zero();
-  /// Text file of a 4x4 row-major T_world_sensor (last row 0 0 0 1) applied to the points
-  /// and to `origin`, as small_gicp's T_target_source.txt.
+  /// Text file of a 4x4 row-major T_world_sensor (last row 0 0 0 1), as small_gicp's
+  /// T_target_source.txt, applied in float like a .bin's pose to the points and to `origin`.
   std::optional<std::filesystem::path> pose_file;
 };
 
