@@ -12,8 +12,12 @@ namespace octoray::detail {
 
 void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
   std::error_code ignored;  // cleaning up after a failure must not hide the failure
-  const std::filesystem::path temporary =
-      path.parent_path() / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
+  // Hidden, beside the target (rename must not cross file systems), unique per process.
+  std::string temporary_name = ".";
+  temporary_name += path.filename().string();
+  temporary_name += ".tmp";
+  temporary_name += std::to_string(::getpid());
+  const std::filesystem::path temporary = path.parent_path() / temporary_name;
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw IoError(path.string() + ": cannot write: " + std::strerror(errno));
