@@ -4,6 +4,10 @@
 # an including project keep their flags. Any UB report aborts the test that hit it.
 set(OCTORAY_SANITIZE_FLAGS
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+if(OCTORAY_BUILD_FUZZERS)
+  # Coverage feedback for libFuzzer in the library too; fuzz/ links libFuzzer's main.
+  list(APPEND OCTORAY_SANITIZE_FLAGS -fsanitize=fuzzer-no-link)
+endif()
 
 # Applies the sanitizer flags to every built target defined under `directory`.
 function(octoray_sanitize_targets directory)
