@@ -20,6 +20,7 @@ octoray_add_test(exactness_test exactness_test.cpp)
 octoray_add_test(batch_update_test batch_update_test.cpp)
 octoray_add_test(readers_test readers_test.cpp)
 octoray_add_test(reader_errors_test reader_errors_test.cpp)
+octoray_add_test(tree_file_errors_test tree_file_errors_test.cpp)
 
 # Fine resolutions take OctoMap minutes and gigabytes: run with `ctest -L long`.
 add_executable(exactness_long_test exactness_long_test.cpp)

@@ -5,6 +5,8 @@
 #include <octoray/io.hpp>
 
 #include <fstream>
+#include <optional>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -124,6 +126,7 @@ class ByteReader {
       throw IoError(name_ + ": truncated: node data ends at byte " + std::to_string(static_cast<long long>(offset)));
   }
   std::istream& stream() { return in_; }
+  long long offset() { return static_cast<long long>(in_.tellg()); }
   const std::string& name() const { return name_; }
 
  private:
@@ -188,14 +191,23 @@ Octree read_tree(const std::filesystem::path& path, const LogOddsParams& params)
   }
 
   if (!binary) {
-    Octree tree = Octree::from_preorder(header.resolution_m, params, [&] {
+    const auto read_node = [&] {
       PreorderNode node;
       reader.read(&node.log_odds, sizeof(float));
       reader.read(&node.child_mask, 1);
       return node;
-    });
-    expect_end(reader, tree, header.size);
-    return tree;
+    };
+    std::optional<Octree> tree;
+    try {
+      tree.emplace(Octree::from_preorder(header.resolution_m, params, read_node));
+    } catch (const IoError&) {
+      throw;
+    } catch (const std::runtime_error& error) {
+      // from_preorder's own structural check (children below level 16): name the place.
+      throw IoError(name + ": byte " + std::to_string(reader.offset()) + ": " + error.what());
+    }
+    expect_end(reader, *tree, header.size);
+    return std::move(*tree);
   }
 
   std::vector<PreorderNode> nodes{PreorderNode{params.clamp_max, 0}};
