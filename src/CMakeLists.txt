@@ -15,6 +15,9 @@ target_compile_options(octoray PRIVATE -ffp-contract=off -Wall -Wextra)
 add_subdirectory(core)
 add_subdirectory(tbb)
 add_subdirectory(io)
+if(OCTORAY_WITH_VULKAN)
+  add_subdirectory(vulkan)
+endif()
 
 install(TARGETS octoray EXPORT octorayTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

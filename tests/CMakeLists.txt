@@ -17,3 +17,14 @@ endfunction()
 
 octoray_add_test(octree_test octree_test.cpp)
 octoray_add_test(exactness_test exactness_test.cpp)
+octoray_add_test(update_sort_test update_sort_test.cpp)
+
+if(OCTORAY_WITH_VULKAN)
+  # Vulkan tests use the library's private validation switch and the generated SPIR-V.
+  target_compile_definitions(exactness_test PRIVATE OCTORAY_HAVE_VULKAN)
+  octoray_add_test(vulkan_layout_test vulkan_layout_test.cpp)
+  target_include_directories(vulkan_layout_test PRIVATE ${OCTORAY_SPIRV_INCLUDE_DIRS})
+  add_dependencies(vulkan_layout_test octoray_spirv)
+  octoray_add_test(vulkan_stage_test vulkan_stage_test.cpp)
+  target_compile_definitions(vulkan_stage_test PRIVATE OCTORAY_HAVE_VULKAN)
+endif()

@@ -7,7 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#ifdef OCTORAY_HAVE_VULKAN
+#include "vulkan/validation.hpp"
+#endif
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -27,8 +32,25 @@ std::string octoray_bytes(const Octree& tree, const std::string& extension) {
 
 class ExactnessTest : public ::testing::TestWithParam<Backend> {
  protected:
+  void SetUp() override {
+    if (GetParam() != Backend::vulkan) return;
+    if (!backend_available(Backend::vulkan)) GTEST_SKIP() << backend_unavailable_reason(Backend::vulkan);
+#ifdef OCTORAY_HAVE_VULKAN
+    // Every Vulkan instance the mappers create runs under the Khronos validation layer.
+    setenv(vk::kValidationEnv, "1", 1);
+    validation_messages_before_ = vk::validation_message_count();
+#endif
+  }
+
+  void TearDown() override {
+#ifdef OCTORAY_HAVE_VULKAN
+    if (GetParam() == Backend::vulkan)
+      EXPECT_EQ(vk::validation_message_count(), validation_messages_before_) << "Vulkan validation messages";
+#endif
+  }
+
   void expect_same_as_octomap(const std::vector<Scan>& scans, const MapConfig& config) {
-    Mapper mapper(config, MapperOptions{GetParam(), 0});
+    Mapper mapper(config, MapperOptions{GetParam(), 0, -1});
     for (const Scan& scan : scans) mapper.insert(scan);
     const auto reference = test::octomap_map(scans, config);
     const std::string expected_ot = test::octomap_ot_bytes(*reference);
@@ -37,6 +59,8 @@ class ExactnessTest : public ::testing::TestWithParam<Backend> {
     EXPECT_TRUE(octoray_bytes(mapper.tree(), ".ot") == expected_ot) << ".ot bytes differ";
     EXPECT_TRUE(octoray_bytes(mapper.tree(), ".bt") == expected_bt) << ".bt bytes differ";
   }
+
+  uint64_t validation_messages_before_ = 0;
 };
 
 MapConfig config_at(double resolution_m, double max_range_m) {
@@ -120,7 +144,7 @@ TEST_P(ExactnessTest, RepeatedScansReachClampAndPrune) {
   expect_same_as_octomap(scans, tight);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ExactnessTest, ::testing::Values(Backend::serial, Backend::tbb),
+INSTANTIATE_TEST_SUITE_P(Backends, ExactnessTest, ::testing::Values(Backend::serial, Backend::tbb, Backend::vulkan),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace octoray {
 
@@ -18,5 +19,20 @@ std::optional<Backend> parse_backend(std::string_view name);
 bool backend_available(Backend backend);
 /// @brief The backend `automatic` stands for on this machine; others map to themselves.
 Backend resolve_backend(Backend backend);
+/// @brief Why `backend` cannot run here, in one line; empty when it can.
+std::string backend_unavailable_reason(Backend backend);
+
+/// @brief A Vulkan device as `octoray devices` lists it.
+struct ComputeDevice {
+  int index = 0;  ///< the number `--device N` and MapperOptions::device_index take
+  std::string name;
+  std::string type;  ///< "discrete GPU", "integrated GPU", "virtual GPU", "CPU" or "other"
+  std::string api_version;
+  bool usable = false;  ///< has every feature the vulkan backend needs
+  std::string reason;   ///< what it lacks, when not usable
+};
+
+/// @brief The Vulkan devices of this machine (none in a build without Vulkan).
+std::vector<ComputeDevice> list_compute_devices();
 
 }  // namespace octoray

@@ -22,19 +22,22 @@ struct InsertStats {
   uint64_t voxel_updates = 0;    ///< unique (voxel, scan) updates applied to the tree
   double traverse_s = 0.0;       ///< stage 1 + 2: traversal and dedup
   double merge_s = 0.0;          ///< stage 3: octree update and prune
+  double device_traverse_s = 0.0;  ///< vulkan: GPU time of traversal (timestamp queries)
+  double device_compact_s = 0.0;   ///< vulkan: GPU time of hash-table compaction
 };
 
 /// @brief Options of a Mapper beyond the map parameters.
 struct MapperOptions {
   Backend backend = Backend::automatic;
   int threads = 0;  ///< 0: all cores (TBB's default)
+  int device_index = -1;  ///< Vulkan device (see list_compute_devices()); -1: the best usable
 };
 
 /// @brief Inserts scans into an Octree exactly as octomap::OcTree::insertPointCloud(
 /// cloud, origin, max_range, lazy_eval = false, discretize = false) would.
 class Mapper {
  public:
-  /// @throws std::runtime_error when the backend is not available.
+  /// @throws std::runtime_error when the backend is not available, saying why.
   explicit Mapper(const MapConfig& config, const MapperOptions& options = {});
   ~Mapper();
   Mapper(const Mapper&) = delete;

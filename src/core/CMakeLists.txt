@@ -6,4 +6,5 @@ target_sources(octoray PRIVATE
   octree.cpp
   octree_ops.cpp
   octree_update.cpp
-  serial_stage.cpp)
+  serial_stage.cpp
+  update_sort.cpp)

@@ -1,7 +1,18 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <octoray/backend.hpp>
 
+#include "core/vulkan_probe.hpp"
+
 namespace octoray {
+
+namespace detail {
+#ifndef OCTORAY_HAVE_VULKAN
+const VulkanProbe& probe_vulkan() {
+  static const VulkanProbe probe{{}, "this build has no Vulkan backend (OCTORAY_WITH_VULKAN=OFF)"};
+  return probe;
+}
+#endif
+}  // namespace detail
 
 std::string_view to_string(Backend backend) {
   switch (backend) {
@@ -19,19 +30,26 @@ std::optional<Backend> parse_backend(std::string_view name) {
   return std::nullopt;
 }
 
-bool backend_available(Backend backend) {
-  switch (backend) {
-    case Backend::automatic:
-    case Backend::serial:
-    case Backend::tbb: return true;
-    case Backend::vulkan: return false;  // the Vulkan backend is not built yet
+std::string backend_unavailable_reason(Backend backend) {
+  if (backend != Backend::vulkan) return {};
+  const auto& probe = detail::probe_vulkan();
+  if (!probe.error.empty()) return probe.error;
+  if (probe.devices.empty()) return "no Vulkan device found";
+  std::string reasons;
+  for (const ComputeDevice& device : probe.devices) {
+    if (device.usable) return {};
+    reasons += (reasons.empty() ? "" : "; ") + device.name + " " + device.reason;
   }
-  return false;
+  return "no usable Vulkan device: " + reasons;
 }
+
+bool backend_available(Backend backend) { return backend_unavailable_reason(backend).empty(); }
 
 Backend resolve_backend(Backend backend) {
   if (backend != Backend::automatic) return backend;
   return backend_available(Backend::vulkan) ? Backend::vulkan : Backend::tbb;
 }
+
+std::vector<ComputeDevice> list_compute_devices() { return detail::probe_vulkan().devices; }
 
 }  // namespace octoray

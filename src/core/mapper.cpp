@@ -22,6 +22,21 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+
+std::unique_ptr<detail::UpdateStage> make_stage(Backend backend, const detail::TraversalParams& params,
+                                                int device_index) {
+  switch (backend) {
+    case Backend::serial: return detail::make_serial_stage(params);
+    case Backend::tbb: return detail::make_tbb_stage(params);
+    case Backend::vulkan:
+#ifdef OCTORAY_HAVE_VULKAN
+      return detail::make_vulkan_stage(params, device_index);
+#endif
+    case Backend::automatic: break;
+  }
+  (void)device_index;
+  throw std::logic_error("no update stage for backend '" + std::string(to_string(backend)) + "'");
+}
 }  // namespace
 
 Mapper::Mapper(const MapConfig& config, const MapperOptions& options)
@@ -29,15 +44,15 @@ Mapper::Mapper(const MapConfig& config, const MapperOptions& options)
       backend_(resolve_backend(options.backend)),
       tree_(config.resolution_m, to_log_odds(config)),
       impl_(std::make_unique<Impl>()) {
-  if (!backend_available(backend_))
-    throw std::runtime_error("backend '" + std::string(to_string(backend_)) + "' is not available in this build");
+  if (const std::string why = backend_unavailable_reason(backend_); !why.empty())
+    throw std::runtime_error("backend '" + std::string(to_string(backend_)) + "' is not available: " + why);
   if (options.threads > 0)
     impl_->thread_limit = std::make_unique<tbb::global_control>(
         tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(options.threads));
   const auto params = detail::make_traversal_params(config.resolution_m, config.max_range_m);
   // The serial backend is the specification: nothing of it runs in parallel.
   impl_->parallel_merge = backend_ != Backend::serial;
-  impl_->stage = backend_ == Backend::serial ? detail::make_serial_stage(params) : detail::make_tbb_stage(params);
+  impl_->stage = make_stage(backend_, params, options.device_index);
 }
 
 Mapper::~Mapper() = default;
@@ -58,6 +73,8 @@ void Mapper::insert(const Scan& scan) {
   stats_.ray_steps += impl_->updates.ray_steps;
   stats_.dropped_rays += impl_->updates.dropped_rays;
   stats_.voxel_updates += impl_->updates.updates.size();
+  stats_.device_traverse_s += impl_->updates.device_traverse_s;
+  stats_.device_compact_s += impl_->updates.device_compact_s;
 }
 
 }  // namespace octoray
