@@ -55,13 +55,15 @@ const std::map<std::string, std::map<std::string, uint32_t>> kHostOffsets = {
     {"TraversePush",
      {HOST_MEMBER(TraversePush, resolution_m), HOST_MEMBER(TraversePush, inverse_resolution),
       HOST_MEMBER(TraversePush, max_range_m), HOST_MEMBER(TraversePush, origin_x), HOST_MEMBER(TraversePush, origin_y),
-      HOST_MEMBER(TraversePush, origin_z), HOST_MEMBER(TraversePush, point_count), HOST_MEMBER(TraversePush, table_mask),
-      HOST_MEMBER(TraversePush, max_probes)}},
+      HOST_MEMBER(TraversePush, origin_z), HOST_MEMBER(TraversePush, table_mask), HOST_MEMBER(TraversePush, max_probes),
+      HOST_MEMBER(TraversePush, mode), HOST_MEMBER(TraversePush, item_count), HOST_MEMBER(TraversePush, step_budget),
+      HOST_MEMBER(TraversePush, states_in), HOST_MEMBER(TraversePush, states_out)}},
+    {"RayState", {HOST_MEMBER(RayState, t_max), HOST_MEMBER(RayState, key), HOST_MEMBER(RayState, point_index)}},
     {"CompactPush", {HOST_MEMBER(CompactPush, table_mask), HOST_MEMBER(CompactPush, invocation_count)}},
     {"TraverseCounters",
      {HOST_MEMBER(TraverseCounters, ray_steps), HOST_MEMBER(TraverseCounters, rays),
       HOST_MEMBER(TraverseCounters, dropped_rays), HOST_MEMBER(TraverseCounters, non_finite_points),
-      HOST_MEMBER(TraverseCounters, overflow), HOST_MEMBER(TraverseCounters, output_count)}},
+      HOST_MEMBER(TraverseCounters, suspended), HOST_MEMBER(TraverseCounters, overflow), HOST_MEMBER(TraverseCounters, output_count)}},
 };
 
 void expect_host_layout(std::span<const uint32_t> module, std::initializer_list<const char*> structs) {
@@ -73,14 +75,14 @@ void expect_host_layout(std::span<const uint32_t> module, std::initializer_list<
 }
 
 TEST(VulkanLayout, TraverseShaderMatchesHost) {
-  expect_host_layout(traverse_spv, {"TraversePush", "TraverseCounters"});
+  expect_host_layout(traverse_spv, {"TraversePush", "TraverseCounters", "RayState"});
 }
 
 TEST(VulkanLayout, CompactShaderMatchesHost) { expect_host_layout(compact_spv, {"CompactPush", "TraverseCounters"}); }
 
 TEST(VulkanLayout, HostStructsHaveNoTailPadding) {
   // Push-constant ranges are sized with sizeof: it must end where the last member ends.
-  EXPECT_EQ(sizeof(gpu::TraversePush), offsetof(gpu::TraversePush, max_probes) + sizeof(uint32_t));
+  EXPECT_EQ(sizeof(gpu::TraversePush), offsetof(gpu::TraversePush, states_out) + sizeof(uint32_t));
   EXPECT_EQ(sizeof(gpu::CompactPush), offsetof(gpu::CompactPush, invocation_count) + sizeof(uint32_t));
 }
 

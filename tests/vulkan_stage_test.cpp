@@ -74,6 +74,18 @@ TEST_F(VulkanStageTest, SmallBatchesAndFlushedTable) {
   expect_same_as_serial({scan, scan}, make_traversal_params(0.05, 3.0), VulkanStageLimits{256, 4096});
 }
 
+TEST_F(VulkanStageTest, DegenerateRaysAndKeyRange) {
+  const float edge = 32768 * 0.5f;  // first coordinate outside the key range at 0.5 m
+  Scan scan;
+  scan.origin_world = Eigen::Vector3f(0.2f, 0.2f, 0.2f);
+  scan.points_world = {{0.3f, 0.3f, 0.3f}, {0.2f, 0.2f, 0.2f}, {edge, 0.0f, 0.0f}, {edge - 0.25f, 0.0f, 0.0f},
+                       {-edge, 1.0f, 1.0f}, {-edge - 1.0f, 0.0f, 0.0f}, {1e30f, 0.0f, 0.0f}, {3.0f, -4.0f, 12.0f}};
+  for (const double max_range_m : {-1.0, 0.0, 5.0}) {
+    SCOPED_TRACE(max_range_m);
+    expect_same_as_serial({scan}, make_traversal_params(0.5, max_range_m), {});
+  }
+}
+
 TEST_F(VulkanStageTest, NonFiniteOrigin) {
   Scan scan = random_scan(100, 1.0f, 5);
   scan.origin_world.x() = std::numeric_limits<float>::infinity();

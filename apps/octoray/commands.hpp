@@ -15,5 +15,9 @@ inline constexpr int kExitBadInput = 2;  ///< bad input, bad arguments or a fail
 void add_map_command(CLI::App& app, int& exit_code);
 void add_info_command(CLI::App& app, int& exit_code);
 void add_compare_command(CLI::App& app, int& exit_code);
+void add_devices_command(CLI::App& app, int& exit_code);
+
+/// Adds `--device N` to a command that maps (sets MapperOptions::device_index).
+void add_device_option(CLI::App& command, int& device_index);
 
 }  // namespace octoray::cli

@@ -14,6 +14,9 @@ using uint64_t = std::uint64_t;
 #endif
 
 #define OCTORAY_LOCAL_SIZE_X 64
+// traverse.comp: points first traced in this dispatch, or rays resumed from saved states.
+#define OCTORAY_TRAVERSE_START 0u
+#define OCTORAY_TRAVERSE_RESUME 1u
 // Bit 63 of a hash-table slot: the voxel was an end point (occupied wins over free).
 #define OCTORAY_SLOT_OCCUPIED_BIT 63
 
@@ -25,9 +28,22 @@ struct TraversePush {
   float origin_x;
   float origin_y;
   float origin_z;
-  uint point_count;
   uint table_mask;  // slot count - 1 (a power of two)
   uint max_probes;  // a key finding no free slot within this many probes is an overflow
+  uint mode;        // OCTORAY_TRAVERSE_START: item i is point i; RESUME: state i
+  uint item_count;  // points or states of this dispatch
+  uint step_budget;  // voxel steps per invocation before the ray's walk is saved
+  uint states_in;   // first RayState read (RESUME), in RayState units
+  uint states_out;  // first RayState written for rays that ran out of budget
+};
+
+/// A ray whose walk is suspended after `step_budget` steps: where OctoMap's loop stands.
+/// Saving it bit for bit and going on later gives the same keys as one long loop (and
+/// keeps software drivers that cap loop iterations, like lavapipe, exact).
+struct RayState {
+  double t_max[3];
+  uint key[3];
+  uint point_index;  // within the batch
 };
 
 /// Push constants of compact.comp.
@@ -43,6 +59,7 @@ struct TraverseCounters {
   uint rays;                  // finite points traced
   uint dropped_rays;          // origin or end outside the key range
   uint non_finite_points;     // NaN/Inf points, skipped
+  uint suspended;             // per dispatch: rays saved to RayStates by this dispatch
   uint overflow;              // per-table from here on; non-zero: a key found no slot
   uint output_count;          // entries written by compact.comp
 };

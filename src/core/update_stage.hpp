@@ -42,7 +42,7 @@ std::unique_ptr<UpdateStage> make_tbb_stage(const TraversalParams& params);
 /// Sizes of the Vulkan stage's buffers; tests shrink them to force batching and table
 /// flushes.
 struct VulkanStageLimits {
-  std::size_t batch_points = std::size_t{1} << 20;  ///< points uploaded per dispatch
+  std::size_t batch_points = std::size_t{1} << 18;  ///< points uploaded per dispatch
   std::size_t max_table_slots = 0;                  ///< 0: as large as the device allows
 };
 

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Stages 1-2 on a Vulkan device: traverse.comp traces a batch of points into a device
 // hash table, compact.comp lists the table's keys, the host radix-sorts them. The result
-// equals the serial stage's exactly. A table that overflows is grown and the scan
+// equals the serial stage's exactly. Rays longer than a step budget are saved and resumed
+// by further dispatches. A table that overflows is grown and the scan
 // rerun; at the largest table the table is flushed to the host and the batch rerun, so
 // no key is ever lost.
 #include "core/update_sort.hpp"
@@ -35,6 +36,10 @@ static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are uploaded
 constexpr std::size_t kMinSlots = std::size_t{1} << 12;
 constexpr std::size_t kMaxSlots = std::size_t{1} << 28;  // 2 GiB of slots
 constexpr uint32_t kMaxProbes = 256;
+// Steps before a ray's walk is saved and resumed by the next dispatch: bounds the work of
+// one invocation (lavapipe ends any shader after 65535 loop iterations) and lets long
+// rays spread over several dispatches.
+constexpr uint32_t kStepBudget = 4096;
 constexpr VkDeviceSize kBatchStatsBytes = offsetof(gpu::TraverseCounters, overflow);
 enum Timestamp : uint32_t { kBeforeTraverse, kAfterTraverse, kAfterCompact, kTimestampCount };
 
@@ -52,11 +57,13 @@ class VulkanStage final : public UpdateStage {
     max_slots_ = std::min(kMaxSlots, std::bit_floor(device_->physical().max_buffer_bytes / sizeof(uint64_t)));
     if (limits.max_table_slots > 0) max_slots_ = std::min(max_slots_, std::bit_floor(limits.max_table_slots));
     max_slots_ = std::max(max_slots_, kMinSlots);
-    traverse_ = vk::ComputePipeline::create(*device_, traverse_spv, 3, sizeof(gpu::TraversePush));
+    traverse_ = vk::ComputePipeline::create(*device_, traverse_spv, 4, sizeof(gpu::TraversePush));
     compact_ = vk::ComputePipeline::create(*device_, compact_spv, 3, sizeof(gpu::CompactPush));
     commands_ = vk::CommandStream::create(*device_, kTimestampCount);
     counters_ = vk::Buffer::create(*device_, sizeof(gpu::TraverseCounters), vk::MemoryUse::host_access);
     points_ = vk::Buffer::create(*device_, batch_points_ * sizeof(Eigen::Vector3f), vk::MemoryUse::host_access);
+    // Two halves: the states a resume dispatch reads, and those it writes.
+    states_ = vk::Buffer::create(*device_, 2 * batch_points_ * sizeof(gpu::RayState), vk::MemoryUse::device_only);
   }
 
   void compute(const Scan& scan, ScanUpdates& out) override {
@@ -104,7 +111,7 @@ class VulkanStage final : public UpdateStage {
     compacted_.reset();
     table_ = vk::Buffer::create(*device_, active_slots_ * sizeof(uint64_t), vk::MemoryUse::device_only);
     compacted_ = vk::Buffer::create(*device_, active_slots_ * sizeof(uint64_t), vk::MemoryUse::host_access);
-    traverse_->bind({points_.get(), table_.get(), counters_.get()});
+    traverse_->bind({points_.get(), table_.get(), counters_.get(), states_.get()});
     compact_->bind({table_.get(), counters_.get(), compacted_.get()});
   }
 
@@ -126,16 +133,17 @@ class VulkanStage final : public UpdateStage {
       commands_->fill(*counters_, 0, kBatchStatsBytes, 0);
       commands_->barrier();
       commands_->timestamp(kBeforeTraverse);
-      const gpu::TraversePush push = traverse_push(scan, count);
+      const gpu::TraversePush push = traverse_push(scan, OCTORAY_TRAVERSE_START, count, 0);
       traverse_->record_dispatch(commands_->recording(), &push, group_count(count));
       commands_->barrier();
       commands_->timestamp(kAfterTraverse);
-      if (last) record_compaction();
+      if (last) record_compaction();  // in the same submission, unless rays are resumed
       commands_->timestamp(kAfterCompact);
       commands_->submit_and_wait("ray traversal");
       table_needs_clear = false;
       out.device_traverse_s += commands_->elapsed_s(kBeforeTraverse, kAfterTraverse);
       out.device_compact_s += commands_->elapsed_s(kAfterTraverse, kAfterCompact);
+      const bool resumed = resume_long_rays(scan, out);
 
       if (counters->overflow != 0) {
         if (active_slots_ < max_slots_) return false;
@@ -143,7 +151,7 @@ class VulkanStage final : public UpdateStage {
           if (batch == 1) throw vk::VulkanError("one ray has more keys than the largest Vulkan hash table holds");
           batch /= 2;
         } else {  // keep what the table holds, then rerun the batch on a cleared table
-          if (!last) compact_now(out);
+          compact_now(out);
           append_compacted(out);
           ++flushes;
         }
@@ -155,6 +163,7 @@ class VulkanStage final : public UpdateStage {
       out.ray_steps += counters->ray_steps;
       out.non_finite_points += counters->non_finite_points;
       begin += count;
+      if (last && resumed) compact_now(out);
       if (last) append_compacted(out);
     }
     if (points.empty()) return true;
@@ -163,7 +172,31 @@ class VulkanStage final : public UpdateStage {
     return true;
   }
 
-  gpu::TraversePush traverse_push(const Scan& scan, std::size_t count) const {
+  /// Dispatches resume passes until no ray is left suspended (or the table overflowed);
+  /// true when there was any.
+  bool resume_long_rays(const Scan& scan, ScanUpdates& out) {
+    const auto* counters = static_cast<const gpu::TraverseCounters*>(counters_->mapped());
+    bool resumed = false;
+    for (uint32_t half = 0; counters->overflow == 0 && counters->suspended > 0; half ^= 1) {
+      const uint32_t pending = counters->suspended;
+      commands_->begin();
+      commands_->barrier();
+      commands_->fill(*counters_, offsetof(gpu::TraverseCounters, suspended), sizeof(uint32_t), 0);
+      commands_->barrier();
+      commands_->timestamp(kBeforeTraverse);
+      const gpu::TraversePush push = traverse_push(scan, OCTORAY_TRAVERSE_RESUME, pending, half);
+      traverse_->record_dispatch(commands_->recording(), &push, group_count(pending));
+      commands_->barrier();
+      commands_->timestamp(kAfterTraverse);
+      commands_->submit_and_wait("resumed ray traversal");
+      out.device_traverse_s += commands_->elapsed_s(kBeforeTraverse, kAfterTraverse);
+      resumed = true;
+    }
+    return resumed;
+  }
+
+  /// `states_half`: which half of the state buffer this dispatch reads (RESUME).
+  gpu::TraversePush traverse_push(const Scan& scan, uint32_t mode, std::size_t count, uint32_t states_half) const {
     gpu::TraversePush push{};
     push.resolution_m = params_.resolution_m;
     push.inverse_resolution = params_.inverse_resolution;
@@ -171,9 +204,14 @@ class VulkanStage final : public UpdateStage {
     push.origin_x = scan.origin_world.x();
     push.origin_y = scan.origin_world.y();
     push.origin_z = scan.origin_world.z();
-    push.point_count = static_cast<uint32_t>(count);
     push.table_mask = static_cast<uint32_t>(active_slots_ - 1);
     push.max_probes = kMaxProbes;
+    push.mode = mode;
+    push.item_count = static_cast<uint32_t>(count);
+    push.step_budget = kStepBudget;
+    // Resume dispatch k reads half k % 2; the start dispatch writes half 0.
+    push.states_in = static_cast<uint32_t>(states_half * batch_points_);
+    push.states_out = static_cast<uint32_t>((mode == OCTORAY_TRAVERSE_RESUME ? 1 - states_half : 0) * batch_points_);
     return push;
   }
 
@@ -183,6 +221,8 @@ class VulkanStage final : public UpdateStage {
   }
 
   void record_compaction() {
+    commands_->fill(*counters_, offsetof(gpu::TraverseCounters, output_count), sizeof(uint32_t), 0);
+    commands_->barrier();
     gpu::CompactPush push{};
     push.table_mask = static_cast<uint32_t>(active_slots_ - 1);
     const uint32_t groups = std::min(group_count(active_slots_), device_->physical().max_group_count_x);
@@ -216,6 +256,7 @@ class VulkanStage final : public UpdateStage {
   std::unique_ptr<vk::CommandStream> commands_;
   std::unique_ptr<vk::Buffer> counters_;
   std::unique_ptr<vk::Buffer> points_;
+  std::unique_ptr<vk::Buffer> states_;
   std::unique_ptr<vk::Buffer> table_;
   std::unique_ptr<vk::Buffer> compacted_;
   std::size_t max_slots_ = kMinSlots;
