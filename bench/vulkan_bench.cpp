@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <string>
@@ -43,6 +44,26 @@ MapConfig bench_config() {
 
 double g_octomap_s = 0.0;  // seconds per log of the OctoMap run, registered first
 
+const octomap::OcTree& octomap_reference() {
+  static const auto tree = test::octomap_map(ouster_scans(), bench_config());
+  return *tree;
+}
+
+/// Leaves of `tree` that OctoMap's tree holds as a leaf of the same depth and bitwise
+/// the same log-odds, over the larger leaf count: 1 when exact (a real GPU's double
+/// division or sqrt may round differently from the CPU's).
+double identical_leaf_fraction(const Octree& tree) {
+  const octomap::OcTree& reference = octomap_reference();
+  std::size_t identical = 0;
+  tree.for_each_leaf([&](const Leaf& leaf) {
+    const octomap::OcTreeKey key(leaf.key.x, leaf.key.y, leaf.key.z);
+    const octomap::OcTreeNode* node = reference.search(key, static_cast<unsigned>(leaf.depth));
+    if (node != nullptr && !reference.nodeHasChildren(node) && node->getLogOdds() == leaf.log_odds) ++identical;
+  });
+  return static_cast<double>(identical) /
+         static_cast<double>(std::max<std::size_t>({tree.leaf_count(), reference.getNumLeafNodes(), 1}));
+}
+
 void report(benchmark::State& state, double seconds_per_log) {
   const auto points = static_cast<double>(point_count(ouster_scans()));
   state.counters["points_per_s"] = benchmark::Counter(points * static_cast<double>(state.iterations()),
@@ -70,7 +91,7 @@ void BM_MapperInsert(benchmark::State& state, Backend backend) {
   }
   const auto& scans = ouster_scans();
   InsertStats sum;
-  double total_s = 0.0;
+  double total_s = 0.0, identical = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     auto mapper = std::make_unique<Mapper>(bench_config(), MapperOptions{backend, 0, -1});
@@ -85,6 +106,7 @@ void BM_MapperInsert(benchmark::State& state, Backend backend) {
     sum.device_compact_s += s.device_compact_s;
     sum.voxel_updates = s.voxel_updates;
     state.PauseTiming();
+    identical = identical_leaf_fraction(mapper->tree());
     mapper.reset();
     state.ResumeTiming();
   }
@@ -95,6 +117,7 @@ void BM_MapperInsert(benchmark::State& state, Backend backend) {
   state.counters["gpu_traverse_ms"] = 1e3 * sum.device_traverse_s / n;
   state.counters["gpu_compact_ms"] = 1e3 * sum.device_compact_s / n;
   state.counters["updates"] = static_cast<double>(sum.voxel_updates);
+  state.counters["identical_leaves"] = identical;
 }
 
 void BM_UpdateStage(benchmark::State& state, Backend backend) {
@@ -129,4 +152,13 @@ BENCHMARK_CAPTURE(BM_UpdateStage, vulkan, Backend::vulkan)->Unit(benchmark::kMil
 }  // namespace
 }  // namespace octoray
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  std::string devices;
+  for (const octoray::ComputeDevice& device : octoray::list_compute_devices())
+    if (device.usable) devices += (devices.empty() ? "" : ", ") + device.name;
+  benchmark::AddCustomContext("vulkan_device", devices.empty() ? "none" : devices);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -37,7 +37,7 @@ class ExactnessTest : public ::testing::TestWithParam<Backend> {
     if (!backend_available(Backend::vulkan)) GTEST_SKIP() << backend_unavailable_reason(Backend::vulkan);
 #ifdef OCTORAY_HAVE_VULKAN
     // Every Vulkan instance the mappers create runs under the Khronos validation layer.
-    setenv(vk::kValidationEnv, "1", 1);
+    setenv(vk::kValidationEnv, "1", 0);  // unless the caller set it (gpu-check.sh: 0)
     validation_messages_before_ = vk::validation_message_count();
 #endif
   }

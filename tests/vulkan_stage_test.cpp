@@ -19,7 +19,7 @@ class VulkanStageTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!backend_available(Backend::vulkan)) GTEST_SKIP() << backend_unavailable_reason(Backend::vulkan);
-    setenv(vk::kValidationEnv, "1", 1);
+    setenv(vk::kValidationEnv, "1", 0);  // unless the caller set it (gpu-check.sh: 0)
     messages_before_ = vk::validation_message_count();
   }
   void TearDown() override {

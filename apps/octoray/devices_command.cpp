@@ -19,7 +19,7 @@ void add_devices_command(CLI::App& app, int& exit_code) {
     }
     const std::string why_not = backend_unavailable_reason(Backend::vulkan);
     if (devices.empty() || !why_not.empty()) std::cout << "vulkan backend unavailable: " << why_not << '\n';
-    std::cout << "--backend auto uses " << to_string(resolve_backend(Backend::automatic)) << '\n';
+    std::cout << explain_backend(Backend::automatic) << '\n';
     exit_code = kExitOk;
   });
 }

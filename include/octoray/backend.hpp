@@ -17,8 +17,12 @@ std::string_view to_string(Backend backend);
 std::optional<Backend> parse_backend(std::string_view name);
 /// @brief Whether this build and machine can run `backend`.
 bool backend_available(Backend backend);
-/// @brief The backend `automatic` stands for on this machine; others map to themselves.
+/// @brief The backend `automatic` stands for on this machine: vulkan when a usable Vulkan
+/// GPU exists (a CPU implementation such as lavapipe only by name), else tbb. Others map
+/// to themselves.
 Backend resolve_backend(Backend backend);
+/// @brief One line for the user: the backend `requested` resolves to, and why for auto.
+std::string explain_backend(Backend requested);
 /// @brief Why `backend` cannot run here, in one line; empty when it can.
 std::string backend_unavailable_reason(Backend backend);
 

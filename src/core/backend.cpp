@@ -45,9 +45,32 @@ std::string backend_unavailable_reason(Backend backend) {
 
 bool backend_available(Backend backend) { return backend_unavailable_reason(backend).empty(); }
 
+namespace {
+// `auto` wants a GPU: a CPU implementation of Vulkan (lavapipe) is slower than TBB on the
+// same cores, so it only runs when asked for by name.
+const ComputeDevice* auto_vulkan_device() {
+  for (const ComputeDevice& device : detail::probe_vulkan().devices)
+    if (device.usable && device.type != "CPU") return &device;
+  return nullptr;
+}
+}  // namespace
+
 Backend resolve_backend(Backend backend) {
   if (backend != Backend::automatic) return backend;
-  return backend_available(Backend::vulkan) ? Backend::vulkan : Backend::tbb;
+  return auto_vulkan_device() != nullptr ? Backend::vulkan : Backend::tbb;
+}
+
+std::string explain_backend(Backend requested) {
+  const Backend resolved = resolve_backend(requested);
+  std::string line = "backend " + std::string(to_string(resolved));
+  if (requested == Backend::automatic) line = "backend auto: " + std::string(to_string(resolved));
+  if (resolved == Backend::vulkan) {
+    if (const ComputeDevice* device = auto_vulkan_device()) return line + " on " + device->name;
+    return line;
+  }
+  if (requested != Backend::automatic) return line;
+  const std::string why = backend_unavailable_reason(Backend::vulkan);
+  return line + " (no Vulkan GPU: " + (why.empty() ? "only CPU implementations of Vulkan" : why) + ")";
 }
 
 std::vector<ComputeDevice> list_compute_devices() { return detail::probe_vulkan().devices; }
