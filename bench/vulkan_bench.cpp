@@ -43,10 +43,11 @@ MapConfig bench_config() {
 }
 
 double g_octomap_s = 0.0;  // seconds per log of the OctoMap run, registered first
+std::unique_ptr<octomap::OcTree> g_octomap_tree;  // its tree, the reference for leaf checks
 
 const octomap::OcTree& octomap_reference() {
-  static const auto tree = test::octomap_map(ouster_scans(), bench_config());
-  return *tree;
+  if (!g_octomap_tree) g_octomap_tree = test::octomap_map(ouster_scans(), bench_config());
+  return *g_octomap_tree;
 }
 
 /// Leaves of `tree` that OctoMap's tree holds as a leaf of the same depth and bitwise
@@ -79,6 +80,9 @@ void BM_OctoMapInsert(benchmark::State& state) {
     auto tree = test::octomap_map(scans, bench_config());
     total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     benchmark::DoNotOptimize(tree->size());
+    state.PauseTiming();
+    g_octomap_tree = std::move(tree);
+    state.ResumeTiming();
   }
   g_octomap_s = total_s / static_cast<double>(state.iterations());
   report(state, g_octomap_s);

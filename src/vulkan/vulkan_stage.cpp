@@ -72,7 +72,7 @@ class VulkanStage final : public UpdateStage {
       out.non_finite_points = scan.points_world.size();
       return;
     }
-    ensure_table(std::max(active_slots_, slots_for(scan)));
+    ensure_table(slots_for(scan));  // may use less of the buffer than the last scan: clears less
     double device_traverse_s = 0.0, device_compact_s = 0.0;
     while (!trace_scan(scan, out)) {
       device_traverse_s += out.device_traverse_s;
