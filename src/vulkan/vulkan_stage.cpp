@@ -166,7 +166,6 @@ class VulkanStage final : public UpdateStage {
       if (last && resumed) compact_now(out);
       if (last) append_compacted(out);
     }
-    if (points.empty()) return true;
     radix_sort_updates(out.updates, scratch_);
     if (flushes > 0) unique_occupied_wins(out.updates);
     return true;
