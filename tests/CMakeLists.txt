@@ -22,6 +22,18 @@ octoray_add_test(readers_test readers_test.cpp)
 octoray_add_test(reader_errors_test reader_errors_test.cpp)
 octoray_add_test(tree_file_errors_test tree_file_errors_test.cpp)
 
+octoray_add_test(update_sort_test update_sort_test.cpp)
+
+if(OCTORAY_WITH_VULKAN)
+  # Vulkan tests use the library's private validation switch and the generated SPIR-V.
+  target_compile_definitions(exactness_test PRIVATE OCTORAY_HAVE_VULKAN)
+  octoray_add_test(vulkan_layout_test vulkan_layout_test.cpp)
+  target_include_directories(vulkan_layout_test PRIVATE ${OCTORAY_SPIRV_INCLUDE_DIRS})
+  add_dependencies(vulkan_layout_test octoray_spirv)
+  octoray_add_test(vulkan_stage_test vulkan_stage_test.cpp)
+  target_compile_definitions(vulkan_stage_test PRIVATE OCTORAY_HAVE_VULKAN)
+endif()
+
 # Fine resolutions take OctoMap minutes and gigabytes: run with `ctest -L long`.
 add_executable(exactness_long_test exactness_long_test.cpp)
 target_link_libraries(exactness_long_test PRIVATE octoray_test_support)
