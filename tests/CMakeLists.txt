@@ -21,6 +21,7 @@ octoray_add_test(batch_update_test batch_update_test.cpp)
 octoray_add_test(readers_test readers_test.cpp)
 octoray_add_test(reader_errors_test reader_errors_test.cpp)
 octoray_add_test(tree_file_errors_test tree_file_errors_test.cpp)
+octoray_add_test(scan_memory_test scan_memory_test.cpp)
 
 octoray_add_test(update_sort_test update_sort_test.cpp)
 

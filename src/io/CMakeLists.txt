@@ -7,6 +7,7 @@ target_sources(octoray PRIVATE
   ply_header.cpp
   ply_reader.cpp
   pose_files.cpp
+  scan_memory.cpp
   scan_source.cpp
   text_numbers.cpp
   xyz_reader.cpp)

@@ -9,6 +9,7 @@
 // Doubles become floats with a plain cast, as octomath's readBinary does, and the pose is
 // applied with octomath's own Pose6D, so the floats equal graph2tree's bit for bit.
 #include "io/binary_file.hpp"
+#include "io/scan_memory.hpp"
 #include "io/scan_readers.hpp"
 
 #include <octomap/math/Pose6D.h>
@@ -65,6 +66,7 @@ class GraphSource final : public ScanSource {
       file_.fail_at(node_offset, node + " claims " + std::to_string(point_count) + " points but only " +
                                      std::to_string(file_.remaining()) + " bytes are left (truncated or corrupt)");
 
+    check_scan_fits_memory(point_count, file_.name() + ": byte " + std::to_string(node_offset) + ": " + node);
     Scan scan;
     scan.points_world.reserve(point_count);
     read_points(point_count, node, scan.points_world);

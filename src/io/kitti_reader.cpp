@@ -4,6 +4,7 @@
 // of poses.txt in the same folder, 12 numbers, the row-major 3x4 [R|t] sensor -> world.
 #include "io/binary_file.hpp"
 #include "io/pose_files.hpp"
+#include "io/scan_memory.hpp"
 #include "io/scan_readers.hpp"
 
 #include <algorithm>
@@ -39,6 +40,7 @@ class KittiSource final : public ScanSource {
     if (file_.size() % kRecordBytes != 0)
       file_.fail_at(file_.size() - file_.size() % kRecordBytes,
                     "truncated record: the size " + std::to_string(file_.size()) + " is not a multiple of 16 (x y z w float32)");
+    check_scan_fits_memory(file_.size() / kRecordBytes, file_.name());
     T_world_sensor_ = read_kitti_pose(path.parent_path() / "poses.txt", scan_index(path), path.filename().string());
   }
 

@@ -5,6 +5,7 @@
 #include "io/binary_file.hpp"
 #include "io/ply_header.hpp"
 #include "io/pose_files.hpp"
+#include "io/scan_memory.hpp"
 #include "io/scan_readers.hpp"
 #include "io/text_numbers.hpp"
 
@@ -103,6 +104,7 @@ class PlySource final : public ScanSource {
     for (std::size_t e = 0; e < layout_.element; ++e) skip_binary_element(file, header_.elements[e]);
     const std::uint64_t count = vertex().count;
     if (count > file.remaining() / layout_.row_bytes) file.fail_at(file.offset(), too_many(file.remaining()));
+    check_scan_fits_memory(count, text_place(name_, vertex().header_line) + "element vertex");
     points.reserve(count);
     std::vector<unsigned char> chunk;
     for (std::uint64_t first = 0; first < count; first += kRowsPerChunk) {
@@ -168,6 +170,7 @@ class PlySource final : public ScanSource {
     const std::uint64_t bytes_left = file_bytes - static_cast<std::uint64_t>(in_.tellg());
     if (vertex().count > bytes_left / (2 * property_count))
       throw IoError(text_place(name_, line_number + 1) + too_many(bytes_left));
+    check_scan_fits_memory(vertex().count, text_place(name_, vertex().header_line) + "element vertex");
     points.reserve(vertex().count);
     for (std::uint64_t row = 0; row < vertex().count; ++row) {
       if (!next_row())

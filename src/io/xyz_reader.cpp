@@ -2,6 +2,7 @@
 // One "x y z" text cloud: one point a line, further columns ignored, blank lines and
 // '#' comments skipped. The file holds no sensor pose: ScanSourceOptions gives it.
 #include "io/pose_files.hpp"
+#include "io/scan_memory.hpp"
 #include "io/scan_readers.hpp"
 #include "io/text_numbers.hpp"
 
@@ -40,6 +41,9 @@ class XyzSource final : public ScanSource {
         if (!value) throw IoError(place + "bad number " + quote_token(fields[axis]));
         p_sensor[axis] = *value;
       }
+      // The point count is known only at the end: check each doubling of the buffer.
+      if (scan.points_world.size() == scan.points_world.capacity())
+        check_scan_fits_memory(2 * scan.points_world.size() + 1, place.substr(0, place.size() - 2));
       scan.points_world.push_back(T_world_sensor_ ? T_world_sensor_->apply(p_sensor) : p_sensor);
     }
     if (in_.bad()) throw IoError(name_ + ": read failed: " + std::strerror(errno));
