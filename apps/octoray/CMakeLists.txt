@@ -1,1 +1,18 @@
-# The CLI: subcommands are registered in main.cpp (see commands.hpp).
+# SPDX-License-Identifier: BSD-3-Clause
+# The octoray CLI: one file per subcommand, registered in main.cpp.
+find_package(CLI11 CONFIG REQUIRED)
+
+add_executable(octoray_cli
+  main.cpp
+  run_command.cpp
+  progress.cpp
+  map_command.cpp
+  map_summary.cpp
+  info_command.cpp
+  compare_command.cpp
+  tree_diff.cpp)
+set_target_properties(octoray_cli PROPERTIES OUTPUT_NAME octoray)
+target_link_libraries(octoray_cli PRIVATE octoray::octoray CLI11::CLI11)
+target_compile_options(octoray_cli PRIVATE -Wall -Wextra)
+
+install(TARGETS octoray_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

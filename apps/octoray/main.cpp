@@ -13,8 +13,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error);
-    return code == 0 ? 0 : octoray::cli::kExitBadInput;
+    // --help and friends print their text and succeed; a bad argument is one error line.
+    if (error.get_exit_code() == 0) return app.exit(error);
+    std::cerr << "octoray: " << error.what() << " (see octoray --help)" << std::endl;
+    return octoray::cli::kExitBadInput;
   }
   return exit_code;
 }

@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "map_summary.hpp"
+
+#include <iomanip>
+#include <ostream>
+#include <sys/resource.h>
+
+namespace octoray::cli {
+
+namespace {
+constexpr double kMiB = 1024.0 * 1024.0;
+
+void row(std::ostream& out, const char* name, uint64_t value) {
+  out << "  " << std::left << std::setw(20) << name << std::right << std::setw(14) << value << "\n";
+}
+
+void time_row(std::ostream& out, const char* name, double seconds, const char* note = "") {
+  out << "  " << std::left << std::setw(20) << name << std::right << std::setw(14) << std::fixed
+      << std::setprecision(3) << seconds << " s" << note << "\n";
+}
+
+void memory_row(std::ostream& out, const char* name, std::size_t bytes) {
+  // KiB for small maps, so they do not read as "0.0 MiB".
+  const bool small = bytes < kMiB;
+  out << "  " << std::left << std::setw(20) << name << std::right << std::setw(14) << std::fixed
+      << std::setprecision(1) << bytes / (small ? 1024.0 : kMiB) << (small ? " KiB\n" : " MiB\n");
+}
+}  // namespace
+
+std::size_t peak_memory_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<std::size_t>(usage.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+void print_map_summary(std::ostream& out, const Mapper& mapper, const MapTimes& times,
+                       const std::filesystem::path& output) {
+  const InsertStats& stats = mapper.stats();
+  const Octree& tree = mapper.tree();
+  out << "octoray map: " << output.string() << " (resolution " << tree.resolution_m() << " m, backend "
+      << to_string(mapper.backend()) << ")\n";
+  row(out, "scans", stats.scans);
+  row(out, "points", stats.points);
+  row(out, "non-finite skipped", stats.non_finite_points);
+  row(out, "rays", stats.rays);
+  row(out, "dropped rays", stats.dropped_rays);
+  row(out, "ray steps", stats.ray_steps);
+  row(out, "voxel updates", stats.voxel_updates);
+  time_row(out, "time read", times.read_s);
+  time_row(out, "time traverse", stats.traverse_s, "  (stages 1-2: rays, dedup)");
+  time_row(out, "time merge", stats.merge_s, "  (stage 3: octree update, prune)");
+  time_row(out, "time write", times.write_s);
+  time_row(out, "time total", times.total_s);
+  if (stats.traverse_s + stats.merge_s > 0.0) {
+    out << "  " << std::left << std::setw(20) << "insert rate" << std::right << std::setw(14) << std::fixed
+        << std::setprecision(3) << stats.points / (stats.traverse_s + stats.merge_s) / 1e6 << " M points/s\n";
+  }
+  row(out, "nodes", tree.node_count());
+  row(out, "leaves", tree.leaf_count());
+  memory_row(out, "map memory", tree.memory_bytes());
+  memory_row(out, "peak memory", peak_memory_bytes());
+  out.unsetf(std::ios::floatfield);
+}
+
+}  // namespace octoray::cli

@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The report `octoray map` prints on stdout when it is done.
+#pragma once
+
+#include <octoray/mapper.hpp>
+
+#include <filesystem>
+#include <iosfwd>
+
+namespace octoray::cli {
+
+/// Wall-clock seconds of the parts of a map run that InsertStats does not time.
+struct MapTimes {
+  double read_s = 0.0;   ///< reading and posing scans
+  double write_s = 0.0;  ///< writing the output file
+  double total_s = 0.0;  ///< the whole command
+};
+
+void print_map_summary(std::ostream& out, const Mapper& mapper, const MapTimes& times,
+                       const std::filesystem::path& output);
+
+/// Peak resident memory of this process so far, in bytes (getrusage's ru_maxrss).
+std::size_t peak_memory_bytes();
+
+}  // namespace octoray::cli
