@@ -17,3 +17,29 @@ endfunction()
 
 octoray_add_test(octree_test octree_test.cpp)
 octoray_add_test(exactness_test exactness_test.cpp)
+
+# Tests that run the built CLI (and graph2tree, where octomap-tools is installed).
+if(OCTORAY_BUILD_APPS)
+  find_program(OCTORAY_GRAPH2TREE graph2tree)
+  if(NOT OCTORAY_GRAPH2TREE)
+    set(OCTORAY_GRAPH2TREE "")  # the graph2tree comparisons skip themselves
+  endif()
+  add_library(octoray_cli_test_support STATIC support/cli_runner.cpp)
+  target_link_libraries(octoray_cli_test_support PUBLIC octoray_test_support)
+  target_compile_definitions(octoray_cli_test_support PRIVATE
+    OCTORAY_CLI_PATH="$<TARGET_FILE:octoray_cli>" OCTORAY_GRAPH2TREE_PATH="${OCTORAY_GRAPH2TREE}")
+  add_dependencies(octoray_cli_test_support octoray_cli)
+
+  foreach(name cli_errors_test cli_inspect_test)
+    add_executable(${name} ${name}.cpp)
+    target_link_libraries(${name} PRIVATE octoray_cli_test_support)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endforeach()
+
+  # The 0.1 m and 0.05 m cases take minutes (graph2tree itself is slow): label `long`.
+  add_executable(cli_exactness_test cli_exactness_test.cpp)
+  target_link_libraries(cli_exactness_test PRIVATE octoray_cli_test_support)
+  gtest_discover_tests(cli_exactness_test TEST_FILTER "-Long/*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(cli_exactness_test TEST_FILTER "Long/*" DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 1800 LABELS long)
+endif()

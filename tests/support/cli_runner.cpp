@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "support/cli_runner.hpp"
+
+#include "support/octomap_oracle.hpp"
+
+#include <cstdlib>
+#include <stdexcept>
+#include <sys/wait.h>
+
+namespace octoray::test {
+
+namespace {
+std::string shell_quote(const std::string& word) {
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+}  // namespace
+
+CommandResult run_program(const std::string& program, const std::vector<std::string>& args) {
+  // Output goes through files, not pipes: a large stdout cannot block the child.
+  ScratchDir capture;
+  std::string command = shell_quote(program);
+  for (const auto& arg : args) command += " " + shell_quote(arg);
+  command += " >" + shell_quote(capture / "out") + " 2>" + shell_quote(capture / "err") + " </dev/null";
+  const int status = std::system(command.c_str());
+  CommandResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.out = read_file_bytes(capture / "out");
+  result.err = read_file_bytes(capture / "err");
+  return result;
+}
+
+CommandResult run_octoray(const std::vector<std::string>& args) { return run_program(OCTORAY_CLI_PATH, args); }
+
+std::string graph2tree_path() { return OCTORAY_GRAPH2TREE_PATH; }
+
+ScratchDir::ScratchDir() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "octoray_cli_XXXXXX").string();
+  if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot create a scratch folder in " + pattern);
+  path_ = pattern;
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ignored;  // a failed clean-up must not fail the test
+  std::filesystem::remove_all(path_, ignored);
+}
+
+int line_count(const std::string& text) {
+  int lines = 0;
+  for (char c : text) lines += c == '\n';
+  return lines + (!text.empty() && text.back() != '\n');
+}
+
+}  // namespace octoray::test
