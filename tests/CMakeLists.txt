@@ -43,3 +43,10 @@ if(OCTORAY_BUILD_APPS)
   gtest_discover_tests(cli_exactness_test TEST_FILTER "Long/*" DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 1800 LABELS long)
 endif()
+
+# find_package(octoray) from another project, against an installed copy of this build.
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
