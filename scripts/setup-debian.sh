@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
+# Installs everything octoray needs to build, test and benchmark on Debian 12.
+# Runs as root directly, otherwise through sudo.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build
+  liboctomap-dev octomap-tools libtbb-dev libeigen3-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev libcli11-dev
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools glslang-dev
+  libpng-dev zlib1g-dev
+)
+
+if [ "$(id -u)" -eq 0 ]; then
+  as_root=()
+else
+  as_root=(sudo)
+fi
+
+"${as_root[@]}" apt-get update
+"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${packages[@]}"
