@@ -17,6 +17,8 @@ endfunction()
 
 octoray_add_test(octree_test octree_test.cpp)
 octoray_add_test(exactness_test exactness_test.cpp)
+octoray_add_test(readers_test readers_test.cpp)
+octoray_add_test(reader_errors_test reader_errors_test.cpp)
 
 # Tests that run the built CLI (and graph2tree, where octomap-tools is installed).
 if(OCTORAY_BUILD_APPS)
