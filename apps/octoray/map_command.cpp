@@ -140,7 +140,7 @@ void add_map_command(CLI::App& app, int& exit_code) {
       ->expected(2);
   map->add_option("--sensor", args->sensor, "Sensor model probabilities MISS HIT (default 0.4 0.7)")->expected(2);
   map->add_option("--origin", args->origin, "Sensor origin X Y Z of .xyz/.ply scans (default 0 0 0)")->expected(3);
-  map->add_option("--pose", args->pose_file, "4x4 pose file of a .ply scan");
+  map->add_option("--pose", args->pose_file, "4x4 pose file of .ply/.xyz scans");
   map->callback([args, &exit_code] { exit_code = run_command([&] { return run_map(*args); }); });
 }
 
