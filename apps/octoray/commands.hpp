@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <functional>
+
 namespace octoray::cli {
 
 /// Exit codes of every subcommand.
@@ -19,5 +21,10 @@ void add_devices_command(CLI::App& app, int& exit_code);
 
 /// Adds `--device N` to a command that maps (sets MapperOptions::device_index).
 void add_device_option(CLI::App& command, int& device_index);
+
+/// Runs one subcommand's body and returns its exit code. This is the one place an
+/// error is reported: any exception becomes the line "octoray: <what>" on stderr and
+/// kExitBadInput.
+int run_command(const std::function<int()>& body);
 
 }  // namespace octoray::cli
