@@ -4,11 +4,26 @@
 #include <octoray/io.hpp>
 
 #include <cerrno>
+#include <fcntl.h>
 #include <cstring>
 #include <string>
 #include <unistd.h>
 
 namespace octoray::detail {
+
+namespace {
+
+/// Flushes a closed file (or a folder) to disk, so that the rename cannot reach the disk
+/// before the data does and leave an empty file after a power loss.
+bool sync_to_disk(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool synced = ::fsync(fd) == 0;
+  ::close(fd);
+  return synced;
+}
+
+}  // namespace
 
 void write_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
   std::error_code ignored;  // cleaning up after a failure must not hide the failure
@@ -36,12 +51,27 @@ void write_atomically(const std::filesystem::path& path, const std::function<voi
       throw IoError(path.string() + ": write failed: " + reason);
     }
   }
+  if (!sync_to_disk(temporary)) {
+    const std::string reason = std::strerror(errno);
+    std::filesystem::remove(temporary, ignored);
+    throw IoError(path.string() + ": cannot flush to disk: " + reason);
+  }
   std::error_code error;
   std::filesystem::rename(temporary, path, error);
   if (error) {
     std::filesystem::remove(temporary, ignored);
     throw IoError(path.string() + ": cannot replace: " + error.message());
   }
+  // The rename itself lives in the folder; a folder that cannot be synced loses no data.
+  sync_to_disk(path.parent_path().empty() ? "." : path.parent_path());
 }
 
 }  // namespace octoray::detail
+
+namespace octoray {
+
+void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
+  detail::write_atomically(path, write);
+}
+
+}  // namespace octoray
