@@ -9,6 +9,8 @@ add_executable(octoray_cli
   map_command.cpp
   map_summary.cpp
   info_command.cpp
+  checkpoint.cpp
+  stop_signal.cpp
   compare_command.cpp
   devices_command.cpp
   tree_diff.cpp)

@@ -33,6 +33,8 @@ CommandResult run_program(const std::string& program, const std::vector<std::str
 
 CommandResult run_octoray(const std::vector<std::string>& args) { return run_program(OCTORAY_CLI_PATH, args); }
 
+std::string octoray_cli_path() { return OCTORAY_CLI_PATH; }
+
 std::string graph2tree_path() { return OCTORAY_GRAPH2TREE_PATH; }
 
 ScratchDir::ScratchDir() {

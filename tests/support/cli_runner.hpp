@@ -19,6 +19,8 @@ CommandResult run_program(const std::string& program, const std::vector<std::str
 
 /// The octoray CLI of this build.
 CommandResult run_octoray(const std::vector<std::string>& args);
+/// Path of the octoray CLI of this build (for tests that start it themselves).
+std::string octoray_cli_path();
 
 /// Path of Debian's graph2tree, or empty when it was not found at configure time.
 std::string graph2tree_path();
