@@ -17,3 +17,4 @@ endfunction()
 
 octoray_add_test(octree_test octree_test.cpp)
 octoray_add_test(exactness_test exactness_test.cpp)
+octoray_add_test(mls_update_test mls_update_test.cpp)
