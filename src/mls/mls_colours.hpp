@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Colours shared by the PLY export and the PNG renders.
+#pragma once
+
+#include <octoray/traversability.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
+namespace octoray {
+
+struct Rgb {
+  uint8_t r = 0, g = 0, b = 0;
+};
+
+inline Rgb class_colour(PatchClass patch_class) {
+  switch (patch_class) {
+    case PatchClass::traversable: return {40, 180, 60};
+    case PatchClass::non_traversable: return {210, 40, 40};
+    case PatchClass::vertical: return {50, 90, 220};
+  }
+  return {};
+}
+inline constexpr Rgb kGapColour{240, 210, 40};
+
+/// Height colour map from blue (low) through green and yellow to red (high), t in [0, 1].
+inline Rgb height_colour(double t) {
+  static constexpr std::array<Rgb, 5> kStops = {
+      {{48, 18, 160}, {30, 150, 230}, {60, 200, 90}, {240, 210, 40}, {200, 30, 20}}};
+  t = std::clamp(t, 0.0, 1.0) * (kStops.size() - 1);
+  const auto i = std::min<std::size_t>(static_cast<std::size_t>(t), kStops.size() - 2);
+  const double f = t - static_cast<double>(i);
+  auto mix = [f](uint8_t a, uint8_t b) { return static_cast<uint8_t>(a + f * (b - a) + 0.5); };
+  return {mix(kStops[i].r, kStops[i + 1].r), mix(kStops[i].g, kStops[i + 1].g), mix(kStops[i].b, kStops[i + 1].b)};
+}
+
+}  // namespace octoray
