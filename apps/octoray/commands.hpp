@@ -15,5 +15,7 @@ inline constexpr int kExitBadInput = 2;  ///< bad input, bad arguments or a fail
 void add_map_command(CLI::App& app, int& exit_code);
 void add_info_command(CLI::App& app, int& exit_code);
 void add_compare_command(CLI::App& app, int& exit_code);
+/// Adds `mls` with its subcommands query, render, export and from-octree.
+void add_mls_command(CLI::App& app, int& exit_code);
 
 }  // namespace octoray::cli

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "mls_output.hpp"
+
+#include <octoray/io.hpp>
+#include <octoray/mls_io.hpp>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <ostream>
+#include <unistd.h>
+
+namespace octoray::cli {
+
+void add_mls_output_options(CLI::App& command, MlsOutputOptions& options) {
+  command.add_option("--mls", options.path, "Also build a multi-level surface map and write it here (.mls)");
+  command.add_option("--mls-resolution", options.resolution_m, "MLS cell edge in metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  command.add_option("--robot-height", options.robot_height_m, "Robot height for the MLS map's gap cells, metres")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+}
+
+MlsOutput::MlsOutput(const MlsOutputOptions& options, double max_range_m) : path_(options.path) {
+  if (path_.empty()) return;
+  if (path_.extension() != ".mls") throw IoError(path_.string() + ": an MLS map is written as .mls");
+  const std::filesystem::path folder = path_.parent_path().empty() ? "." : path_.parent_path();
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw IoError(path_.string() + ": cannot write: folder '" + folder.string() + "': " + std::strerror(errno));
+  MlsConfig config;
+  config.resolution_m = options.resolution_m;
+  config.robot_height_m = options.robot_height_m;
+  config.max_range_m = max_range_m;
+  map_.emplace(config);
+}
+
+void MlsOutput::insert(const Scan& scan) {
+  if (!map_) return;
+  const auto start = std::chrono::steady_clock::now();
+  map_->insert(scan);
+  insert_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void MlsOutput::write(std::ostream& out) {
+  if (!map_) return;
+  write_mls(*map_, path_);
+  out << "mls: " << path_.string() << ": " << map_->cell_count() << " cells, " << map_->patch_count()
+      << " patches, " << map_->memory_bytes() / 1e6 << " MB, update " << insert_s_ << " s\n";
+}
+
+}  // namespace octoray::cli
