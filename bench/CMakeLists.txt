@@ -10,3 +10,6 @@ target_link_libraries(octoray_insert_bench PRIVATE octoray_bench_data benchmark:
 add_executable(octoray_stage_bench stage_bench.cpp)
 target_include_directories(octoray_stage_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(octoray_stage_bench PRIVATE octoray_bench_data benchmark::benchmark)
+
+add_executable(octoray_mls_bench mls_bench.cpp)
+target_link_libraries(octoray_mls_bench PRIVATE octoray_bench_data benchmark::benchmark)
