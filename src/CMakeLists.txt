@@ -18,6 +18,7 @@ add_subdirectory(io)
 if(OCTORAY_WITH_VULKAN)
   add_subdirectory(vulkan)
 endif()
+add_subdirectory(mls)
 
 install(TARGETS octoray EXPORT octorayTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -70,3 +70,6 @@ add_test(NAME find_package_consumer
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+octoray_add_test(mls_update_test mls_update_test.cpp)
+octoray_add_test(mls_file_test mls_file_test.cpp)
+octoray_add_test(mls_elevation_test mls_elevation_test.cpp)

@@ -8,6 +8,8 @@ add_executable(octoray_cli
   progress.cpp
   map_command.cpp
   map_summary.cpp
+  mls_command.cpp
+  mls_output.cpp
   info_command.cpp
   compare_command.cpp
   devices_command.cpp

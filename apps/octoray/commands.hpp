@@ -26,5 +26,7 @@ void add_device_option(CLI::App& command, int& device_index);
 /// error is reported: any exception becomes the line "octoray: <what>" on stderr and
 /// kExitBadInput.
 int run_command(const std::function<int()>& body);
+/// Adds `mls` with its subcommands query, render, export and from-octree.
+void add_mls_command(CLI::App& app, int& exit_code);
 
 }  // namespace octoray::cli

@@ -2,6 +2,7 @@
 // `octoray map`: streams scans from each input into a Mapper and writes .ot or .bt.
 // Parameters and their checks are graph2tree's, so the same arguments give the same file.
 #include "commands.hpp"
+#include "mls_output.hpp"
 #include "map_summary.hpp"
 #include "progress.hpp"
 
@@ -35,6 +36,7 @@ struct MapArgs {
   std::vector<double> sensor;    // MISS HIT, when given
   std::vector<float> origin;     // X Y Z, when given
   std::filesystem::path pose_file;
+  MlsOutputOptions mls;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -75,6 +77,7 @@ int run_map(MapArgs args) {
   }
   check_parameters(args);
   check_output(args.output);
+  MlsOutput mls(args.mls, args.config.max_range_m);
 
   ScanSourceOptions source_options;
   if (args.origin.size() == 3) source_options.origin = Eigen::Vector3f(args.origin[0], args.origin[1], args.origin[2]);
@@ -94,6 +97,7 @@ int run_map(MapArgs args) {
     while (auto scan = source->next()) {
       times.read_s += seconds_since(read_start);
       mapper.insert(*scan);
+      mls.insert(*scan);
       ++scans_done;
       // Each input counts alike; within one, scans count alike when their number is known.
       const double within = scans_in_input && *scans_in_input > 0
@@ -112,6 +116,7 @@ int run_map(MapArgs args) {
   times.write_s = seconds_since(write_start);
   times.total_s = seconds_since(start);
   print_map_summary(std::cout, mapper, times, args.output);
+  mls.write(std::cout);
   return kExitOk;
 }
 
@@ -129,6 +134,7 @@ void add_map_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"auto", "serial", "tbb", "vulkan"}))
       ->capture_default_str();
   add_device_option(*map, args->device_index);
+  add_mls_output_options(*map, args->mls);
   map->add_option("--threads", args->threads, "Worker threads; 0: all cores")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
