@@ -15,6 +15,7 @@ target_compile_options(octoray PRIVATE -ffp-contract=off -Wall -Wextra)
 add_subdirectory(core)
 add_subdirectory(tbb)
 add_subdirectory(io)
+add_subdirectory(sim)
 
 install(TARGETS octoray EXPORT octorayTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

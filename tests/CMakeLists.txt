@@ -25,3 +25,9 @@ octoray_add_test(batch_update_test batch_update_test.cpp)
 add_executable(exactness_long_test exactness_long_test.cpp)
 target_link_libraries(exactness_long_test PRIVATE octoray_test_support)
 gtest_discover_tests(exactness_long_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 3600 LABELS long)
+
+find_program(OCTORAY_GRAPH2TREE_PROGRAM graph2tree)
+octoray_add_test(simulate_test simulate_test.cpp)
+target_compile_definitions(simulate_test PRIVATE
+  OCTORAY_GRAPH2TREE="$<$<BOOL:${OCTORAY_GRAPH2TREE_PROGRAM}>:${OCTORAY_GRAPH2TREE_PROGRAM}>")
+

@@ -10,7 +10,8 @@ add_executable(octoray_cli
   map_summary.cpp
   info_command.cpp
   compare_command.cpp
-  tree_diff.cpp)
+  tree_diff.cpp
+  simulate_command.cpp)
 set_target_properties(octoray_cli PROPERTIES OUTPUT_NAME octoray)
 target_link_libraries(octoray_cli PRIVATE octoray::octoray CLI11::CLI11)
 target_compile_options(octoray_cli PRIVATE -Wall -Wextra)

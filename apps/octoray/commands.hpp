@@ -17,6 +17,7 @@ inline constexpr int kExitBadInput = 2;  ///< bad input, bad arguments or a fail
 void add_map_command(CLI::App& app, int& exit_code);
 void add_info_command(CLI::App& app, int& exit_code);
 void add_compare_command(CLI::App& app, int& exit_code);
+void add_simulate_command(CLI::App& app, int& exit_code);
 
 /// Runs one subcommand's body and returns its exit code. This is the one place an
 /// error is reported: any exception becomes the line "octoray: <what>" on stderr and
