@@ -31,3 +31,11 @@ octoray_add_test(simulate_test simulate_test.cpp)
 target_compile_definitions(simulate_test PRIVATE
   OCTORAY_GRAPH2TREE="$<$<BOOL:${OCTORAY_GRAPH2TREE_PROGRAM}>:${OCTORAY_GRAPH2TREE_PROGRAM}>")
 
+# The CLI's benchmark runner and the commands end to end, when the CLI is built.
+if(TARGET octoray_bench_runner)
+  octoray_add_test(bench_runner_test bench_runner_test.cpp)
+  target_link_libraries(bench_runner_test PRIVATE octoray_bench_runner)
+  add_test(NAME cli_bench_json_and_plots
+           COMMAND ${CMAKE_COMMAND} -DOCTORAY=$<TARGET_FILE:octoray_cli> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_bench -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_test.cmake)
+endif()

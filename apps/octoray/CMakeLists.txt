@@ -2,6 +2,12 @@
 # The octoray CLI: one file per subcommand, registered in main.cpp.
 find_package(CLI11 CONFIG REQUIRED)
 
+# The benchmark's measuring and reporting, apart from the CLI so the tests can call them.
+add_library(octoray_bench_runner STATIC bench_runner.cpp bench_report.cpp)
+target_include_directories(octoray_bench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(octoray_bench_runner PUBLIC octoray::octoray CLI11::CLI11 PRIVATE TBB::tbb)
+target_compile_options(octoray_bench_runner PRIVATE -Wall -Wextra)
+
 add_executable(octoray_cli
   main.cpp
   run_command.cpp
@@ -11,9 +17,10 @@ add_executable(octoray_cli
   info_command.cpp
   compare_command.cpp
   tree_diff.cpp
-  simulate_command.cpp)
+  simulate_command.cpp
+  bench_command.cpp)
 set_target_properties(octoray_cli PROPERTIES OUTPUT_NAME octoray)
-target_link_libraries(octoray_cli PRIVATE octoray::octoray CLI11::CLI11)
+target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_bench_runner CLI11::CLI11)
 target_compile_options(octoray_cli PRIVATE -Wall -Wextra)
 
 install(TARGETS octoray_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,7 +10,7 @@ namespace octoray::cli {
 
 /// Exit codes of every subcommand.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitDiffers = 1;   ///< compare: the trees differ
+inline constexpr int kExitDiffers = 1;   ///< compare: the trees differ; bench: a map differs from OctoMap's
 inline constexpr int kExitBadInput = 2;  ///< bad input, bad arguments or a failed write
 
 /// Adds `map` to `app`; the callback runs the command and sets `exit_code`.
@@ -18,6 +18,7 @@ void add_map_command(CLI::App& app, int& exit_code);
 void add_info_command(CLI::App& app, int& exit_code);
 void add_compare_command(CLI::App& app, int& exit_code);
 void add_simulate_command(CLI::App& app, int& exit_code);
+void add_bench_command(CLI::App& app, int& exit_code);
 
 /// Runs one subcommand's body and returns its exit code. This is the one place an
 /// error is reported: any exception becomes the line "octoray: <what>" on stderr and

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   octoray::cli::add_info_command(app, exit_code);
   octoray::cli::add_compare_command(app, exit_code);
   octoray::cli::add_simulate_command(app, exit_code);
+  octoray::cli::add_bench_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
