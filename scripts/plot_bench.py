@@ -42,16 +42,22 @@ def load_rows(paths):
 
 def plot_throughput(rows, title, out_path):
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for name in sorted({label(r) for r in rows}, key=lambda n: (not n.startswith("OctoMap"), n)):
+    names = sorted({label(r) for r in rows}, key=lambda n: (not n.startswith("OctoMap"), n))
+    for line, name in enumerate(names):
         mine = sorted((r for r in rows if label(r) == name), key=lambda r: r["resolution_m"])
-        xs = [r["resolution_m"] for r in mine]
-        ys = [r["points_per_s"] / 1e6 for r in mine]
-        style = "k--o" if name.startswith("OctoMap") else "-o"
-        ax.plot(xs, ys, style, label=name)
-        for r, x, y in zip(mine, xs, ys):
-            if r["engine"] != "octomap":
-                ax.annotate(f"{r['speedup_vs_octomap']:.1f}x", (x, y), textcoords="offset points",
-                            xytext=(4, 4), fontsize=7)
+        style = "--o" if name.startswith("OctoMap") else "-o"
+        ax.plot([r["resolution_m"] for r in mine], [r["points_per_s"] / 1e6 for r in mine], style,
+                label=name, color="k" if name.startswith("OctoMap") else f"C{line - 1}")
+    # Ratios to OctoMap beside each resolution, one text line per configuration (highest
+    # first, in its line's colour), so close lines do not overprint each other.
+    for resolution in {r["resolution_m"] for r in rows}:
+        ours = sorted((r for r in rows if r["resolution_m"] == resolution and r["engine"] != "octomap"),
+                      key=lambda r: -r["points_per_s"])
+        top = ours[0]["points_per_s"] / 1e6 if ours else 0.0
+        for k, r in enumerate(ours):
+            ax.annotate(f"{r['speedup_vs_octomap']:.1f}x", (resolution, top), textcoords="offset points",
+                        xytext=(8, 4 - 10 * k), fontsize=7, color=f"C{names.index(label(r)) - 1}")
+    ax.margins(x=0.12, y=0.1)
     ax.set_xscale("log")
     resolutions = sorted({r["resolution_m"] for r in rows})
     ax.set_xticks(resolutions)
