@@ -19,6 +19,7 @@ if(OCTORAY_WITH_VULKAN)
   add_subdirectory(vulkan)
 endif()
 add_subdirectory(mls)
+add_subdirectory(sim)
 
 install(TARGETS octoray EXPORT octorayTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
