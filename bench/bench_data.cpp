@@ -29,7 +29,10 @@ const std::vector<Scan>& ouster_scans() {
   return scans;
 }
 
-std::size_t heap_bytes_in_use() { return mallinfo2().uordblks; }
+std::size_t heap_bytes_in_use() {
+  const struct mallinfo2 info = mallinfo2();
+  return info.uordblks + info.hblkhd;  // small chunks plus blocks malloc maps directly
+}
 
 MapConfig config_at(double resolution_m, double max_range_m) {
   MapConfig config;

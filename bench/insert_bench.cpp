@@ -39,21 +39,20 @@ void BM_OctoMapInsert(benchmark::State& state, double resolution_m, double max_r
     }
     map_bytes = heap_bytes_in_use() - heap_before;
     benchmark::DoNotOptimize(tree.size());
+    state.counters["memoryUsage_MB"] = static_cast<double>(tree.memoryUsage()) / 1e6;
   }
   set_counters(state, total_points(scans), map_bytes);
 }
 
-void BM_OctorayInsert(benchmark::State& state, Backend backend, double resolution_m, double max_range_m) {
+void BM_OctorayInsert(benchmark::State& state, Backend backend, int threads, double resolution_m, double max_range_m) {
   const auto& scans = ouster_scans();
   std::size_t map_bytes = 0;
   InsertStats stats;
   for (auto _ : state) {
-    Mapper mapper(config_at(resolution_m, max_range_m), MapperOptions{backend, 0});
-    const std::size_t heap_before = heap_bytes_in_use();
+    Mapper mapper(config_at(resolution_m, max_range_m), MapperOptions{backend, threads});
     for (const Scan& scan : scans) mapper.insert(scan);
-    // Count only the tree: the mapper's scratch buffers are not part of the map.
+    // The tree's own storage; the mapper's per-scan scratch buffers are not the map.
     map_bytes = mapper.tree().memory_bytes();
-    (void)heap_before;
     stats = mapper.stats();
     benchmark::DoNotOptimize(mapper.tree().node_count());
   }
@@ -66,9 +65,16 @@ void BM_OctorayInsert(benchmark::State& state, Backend backend, double resolutio
 constexpr double kMaxRange = 30.0;
 
 BENCHMARK_CAPTURE(BM_OctoMapInsert, ouster_10cm_30m, 0.1, kMaxRange)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_OctorayInsert, serial_ouster_10cm_30m, Backend::serial, 0.1, kMaxRange)
+BENCHMARK_CAPTURE(BM_OctorayInsert, serial_ouster_10cm_30m, Backend::serial, 0, 0.1, kMaxRange)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK_CAPTURE(BM_OctorayInsert, tbb_ouster_10cm_30m, Backend::tbb, 0.1, kMaxRange)
+BENCHMARK_CAPTURE(BM_OctorayInsert, tbb1_ouster_10cm_30m, Backend::tbb, 1, 0.1, kMaxRange)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_OctorayInsert, tbb2_ouster_10cm_30m, Backend::tbb, 2, 0.1, kMaxRange)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_OctoMapInsert, ouster_20cm_30m, 0.2, kMaxRange)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_OctorayInsert, serial_ouster_20cm_30m, Backend::serial, 0, 0.2, kMaxRange)
+    ->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_CAPTURE(BM_OctorayInsert, tbb2_ouster_20cm_30m, Backend::tbb, 2, 0.2, kMaxRange)
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
