@@ -18,6 +18,8 @@ add_subdirectory(io)
 if(OCTORAY_WITH_VULKAN)
   add_subdirectory(vulkan)
 endif()
+add_subdirectory(mls)
+add_subdirectory(sim)
 
 install(TARGETS octoray EXPORT octorayTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

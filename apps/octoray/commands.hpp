@@ -10,7 +10,7 @@ namespace octoray::cli {
 
 /// Exit codes of every subcommand.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitDiffers = 1;   ///< compare: the trees differ
+inline constexpr int kExitDiffers = 1;   ///< compare: the trees differ; bench: a map differs from OctoMap's
 inline constexpr int kExitBadInput = 2;  ///< bad input, bad arguments or a failed write
 
 /// Adds `map` to `app`; the callback runs the command and sets `exit_code`.
@@ -21,10 +21,14 @@ void add_devices_command(CLI::App& app, int& exit_code);
 
 /// Adds `--device N` to a command that maps (sets MapperOptions::device_index).
 void add_device_option(CLI::App& command, int& device_index);
+void add_simulate_command(CLI::App& app, int& exit_code);
+void add_bench_command(CLI::App& app, int& exit_code);
 
 /// Runs one subcommand's body and returns its exit code. This is the one place an
 /// error is reported: any exception becomes the line "octoray: <what>" on stderr and
 /// kExitBadInput.
 int run_command(const std::function<int()>& body);
+/// Adds `mls` with its subcommands query, render, export and from-octree.
+void add_mls_command(CLI::App& app, int& exit_code);
 
 }  // namespace octoray::cli

@@ -4,6 +4,7 @@
 // Long runs: --checkpoint-every and --resume (checkpoint.hpp), Ctrl-C (stop_signal.hpp).
 #include "checkpoint.hpp"
 #include "commands.hpp"
+#include "mls_output.hpp"
 #include "map_summary.hpp"
 #include "progress.hpp"
 #include "stop_signal.hpp"
@@ -44,6 +45,7 @@ struct MapArgs {
   std::vector<double> origin_shift;  // X Y Z subtracted from every point and origin, when given
   std::uint64_t checkpoint_every = 0;  // scans; 0: no checkpoints
   bool resume = false;
+  MlsOutputOptions mls;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -121,6 +123,10 @@ int run_map(MapArgs args) {
   }
   check_parameters(args);
   check_output(args.output);
+  if (!args.mls.path.empty() && (args.checkpoint_every > 0 || args.resume))
+    throw std::invalid_argument("--mls cannot be combined with --checkpoint-every or --resume: checkpoints hold the "
+                                "octree only");
+  MlsOutput mls(args.mls, args.config.max_range_m);
 
   ScanSourceOptions source_options;
   if (args.origin.size() == 3) source_options.origin = Eigen::Vector3f(args.origin[0], args.origin[1], args.origin[2]);
@@ -162,6 +168,7 @@ int run_map(MapArgs args) {
         if (shift_m) shift_scan(*scan, *shift_m);
         const InsertStats before = mapper.stats();
         mapper.insert(*scan);
+        mls.insert(*scan);
         const std::uint64_t dropped = mapper.stats().dropped_rays - before.dropped_rays;
         if (dropped > 0) {
           progress.finish();
@@ -194,6 +201,7 @@ int run_map(MapArgs args) {
   times.write_s = seconds_since(write_start);
   times.total_s = seconds_since(start);
   print_map_summary(std::cout, mapper, times, args.output);
+  mls.write(std::cout);
   if (stop.signal()) {
     // The map so far is written; a checkpoint lets --resume finish the run.
     if (checkpoints) checkpoints->write(mapper.tree(), scans_in_tree);
@@ -219,6 +227,7 @@ void add_map_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"auto", "serial", "tbb", "vulkan"}))
       ->capture_default_str();
   add_device_option(*map, args->device_index);
+  add_mls_output_options(*map, args->mls);
   map->add_option("--threads", args->threads, "Worker threads; 0: all cores")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
