@@ -20,3 +20,7 @@ octoray_add_fuzzer(fuzz_ot fuzz_tree.cpp)
 target_compile_definitions(fuzz_ot PRIVATE OCTORAY_FUZZ_TREE_EXTENSION=".ot")
 octoray_add_fuzzer(fuzz_bt fuzz_tree.cpp)
 target_compile_definitions(fuzz_bt PRIVATE OCTORAY_FUZZ_TREE_EXTENSION=".bt")
+# The harness computes the .mls checksum with zlib, as the writer does.
+find_package(ZLIB REQUIRED)
+octoray_add_fuzzer(fuzz_mls fuzz_mls.cpp)
+target_link_libraries(fuzz_mls PRIVATE ZLIB::ZLIB)

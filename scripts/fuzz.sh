@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-600}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(fuzz_graph fuzz_kitti fuzz_ply fuzz_xyz fuzz_ot fuzz_bt)
+[ ${#targets[@]} -gt 0 ] || targets=(fuzz_graph fuzz_kitti fuzz_ply fuzz_xyz fuzz_ot fuzz_bt fuzz_mls)
 build_dir="${BUILD_DIR:-build-fuzz}"
 
 CXX="${CXX:-clang++}" cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -133,6 +133,26 @@ def tree_seeds():
     write("fuzz_bt", "empty.bt", empty.replace("OcTree file", "OcTree binary file"))
 
 
-for seeds in (graph_seeds, kitti_seeds, ply_seeds, xyz_seeds, tree_seeds):
+def mls_seeds():
+    """.mls maps of a few Ouster points, one horizontal patch a cell plus a vertical one
+    above it in the first cell; without the CRC-32 the harness appends."""
+    resolution_m = 0.5
+    cells = {}
+    for x, y, z in ouster_points(0, 12):
+        cells.setdefault((int(x // resolution_m), int(y // resolution_m)), []).append((z, 0.01, 0.0))
+    first = next(iter(cells))
+    top = max(m for m, _, _ in cells[first])
+    cells[first].append((top + 2.0, 0.02, 0.5))
+    config = (resolution_m, 1.0, 0.10, 3.0, -1.0, 1.0, 0.01, 1e-4)
+    data = b"OCTOMLS\n" + struct.pack("<I8dQ", 1, *config, len(cells))
+    for (cx, cy), patches in cells.items():
+        patches = sorted(patches)
+        kept = [patches[0]] + [p for p in patches[1:] if p[0] - p[2] > patches[0][0] + 0.2]
+        data += struct.pack("<iiI", cx, cy, len(kept)) + b"".join(struct.pack("<3f", *p) for p in kept)
+    write("fuzz_mls", "ouster.mls", data)
+    write("fuzz_mls", "empty.mls", b"OCTOMLS\n" + struct.pack("<I8dQ", 1, *config, 0))
+
+
+for seeds in (graph_seeds, kitti_seeds, ply_seeds, xyz_seeds, tree_seeds, mls_seeds):
     seeds()
 print(f"fuzz corpus seeded in {OUT}")

@@ -67,11 +67,14 @@ if(OCTORAY_BUILD_APPS)
 endif()
 
 # find_package(octoray) from another project, against an installed copy of this build.
-add_test(NAME find_package_consumer
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+# Not in a sanitizer build: its library needs the sanitizer runtime the consumer lacks.
+if(NOT OCTORAY_SANITIZE)
+  add_test(NAME find_package_consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+endif()
 octoray_add_test(mls_update_test mls_update_test.cpp)
 octoray_add_test(mls_file_test mls_file_test.cpp)
 octoray_add_test(mls_elevation_test mls_elevation_test.cpp)

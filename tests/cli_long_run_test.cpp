@@ -99,9 +99,11 @@ TEST(CliLongRunTest, KillNineKeepsTheLastCheckpointAndResumeGivesTheSameBytes) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.out.find("resuming after " + std::to_string(scans) + " scans"), std::string::npos);
   EXPECT_EQ(read_file_bytes(output), read_file_bytes(dir / "whole.ot"));
-  // A finished run leaves no checkpoint behind.
+  // A finished run leaves no checkpoint behind, nor the temporary of an interrupted write.
   EXPECT_FALSE(std::filesystem::exists(output + ".checkpoint"));
   EXPECT_FALSE(std::filesystem::exists(tree));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_NE(entry.path().filename().string().rfind(".killed.ot", 0), 0u) << entry.path();
 }
 
 TEST(CliLongRunTest, SigintWritesTheMapSoFarAndResumeFinishesIt) {

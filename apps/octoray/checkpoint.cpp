@@ -69,6 +69,7 @@ Resumed Checkpoints::resume(double resolution_m, const LogOddsParams& params) {
                     "': refusing to resume (remove the checkpoint to start over)");
   }
 
+  remove_interrupted_writes();
   // read_tree takes the resolution from the .ot header, printed to 6 digits as OctoMap
   // prints it; the tree continues at the run's exact resolution, node for node.
   current_tree_ = sidecar_.parent_path() / tree_name;
@@ -81,6 +82,18 @@ Resumed Checkpoints::resume(double resolution_m, const LogOddsParams& params) {
     resumed.tree = Octree::from_preorder(resolution_m, params, [&] { return nodes[next++]; });
   }
   return resumed;
+}
+
+void Checkpoints::remove_interrupted_writes() const {
+  // A kill in the middle of a write leaves its hidden temporary (see write_file_atomically).
+  const std::string prefix = "." + output_.filename().string() + ".checkpoint";
+  const std::filesystem::path folder = output_.parent_path().empty() ? "." : output_.parent_path();
+  std::error_code ignored;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ignored)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && name.find(".tmp") != std::string::npos)
+      std::filesystem::remove(entry.path(), ignored);
+  }
 }
 
 void Checkpoints::remove() {

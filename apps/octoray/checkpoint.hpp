@@ -33,7 +33,8 @@ class Checkpoints {
   void write(const Octree& tree, std::uint64_t scans_done);
 
   /// Reads the last checkpoint; throws IoError when there is none, when it is damaged or
-  /// when it was made with other parameters (naming the first that differs).
+  /// when it was made with other parameters (naming the first that differs). Removes the
+  /// temporaries of checkpoint writes a kill interrupted.
   Resumed resume(double resolution_m, const LogOddsParams& params);
 
   /// Removes the sidecar and its tree (the run finished and wrote its output).
@@ -43,6 +44,7 @@ class Checkpoints {
 
  private:
   std::filesystem::path tree_path(std::uint64_t scans_done) const;
+  void remove_interrupted_writes() const;
 
   std::filesystem::path output_;
   std::filesystem::path sidecar_;
