@@ -2,6 +2,7 @@
 // Hostile .ot and .bt files, several first found by fuzz/fuzz_ot and fuzz/fuzz_bt: each
 // gives one IoError naming the file and the place, never another exception, a crash or an
 // allocation sized by the header's claims.
+#include "support/octomap_oracle.hpp"
 #include "support/scratch_dir.hpp"
 
 #include <octoray/io.hpp>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 namespace octoray {
 namespace {
@@ -80,6 +82,27 @@ TEST(TreeFileErrors, BadResolutionIsRefused) {
     bytes.replace(bytes.find("res 0.1"), 7, "res " + res);
     EXPECT_NE(read_error(dir, "res.ot", bytes).find("res.ot:"), std::string::npos);
   }
+}
+
+// fuzz_ot crash-c780927: not a reader bug, a property of the format. The header prints
+// the resolution to 6 significant digits (as OcTree::write does), so a tree read back from
+// an .ot has the rounded resolution and the same nodes; writing it again gives the same
+// bytes. (The CLI's checkpoints resume at the run's exact resolution for this reason.)
+TEST(TreeFileErrors, ResolutionIsWrittenToSixDigitsAsOctoMapWritesIt) {
+  test::ScratchDir dir;
+  const std::string bytes = header(kOtHeader, "17") + ot_chain(16);
+  const Octree tree = read_tree(dir.write("chain.ot", bytes), to_log_odds(MapConfig{}));
+  std::vector<PreorderNode> nodes;
+  tree.for_each_node_preorder([&](const PreorderNode& node) { nodes.push_back(node); });
+  std::size_t next = 0;
+  const Octree fine = Octree::from_preorder(1.0 / 15.0, tree.params(), [&] { return nodes[next++]; });
+  write_ot(fine, dir.path() / "fine.ot");
+  const Octree again = read_tree(dir.path() / "fine.ot", tree.params());
+  EXPECT_EQ(again.resolution_m(), 0.0666667);
+  EXPECT_EQ(again.node_count(), fine.node_count());
+  write_ot(again, dir.path() / "again.ot");
+  EXPECT_EQ(test::read_file_bytes((dir.path() / "again.ot").string()),
+            test::read_file_bytes((dir.path() / "fine.ot").string()));
 }
 
 }  // namespace
