@@ -78,7 +78,9 @@ void write_mls_png(const MlsMap& map, const std::filesystem::path& path, MlsLaye
   if (width * height > kMaxPixels)
     throw IoError(path.string() + ": " + std::to_string(width) + " x " + std::to_string(height) +
                   " cells is too large to render");
-  const auto [low, high] = height_range(map, layer != MlsLayer::bottom);
+  // Not a structured binding: clang before 16 cannot capture one in the lambda below.
+  const auto range = height_range(map, layer != MlsLayer::bottom);
+  const double low = range.first, high = range.second;
   std::vector<png_byte> pixels(width * height * 3, 0);
   map.for_each_cell([&](CellIndex cell, std::span<const Patch> patches) {
     Rgb colour;
