@@ -43,21 +43,31 @@ class Mapper {
   Mapper(const Mapper&) = delete;
   Mapper& operator=(const Mapper&) = delete;
 
+  /// @brief Runs stages 1-2 of `scan`. With the Vulkan backend the CPU merges the previous
+  /// scan into the tree meanwhile (double buffering); scans still merge in order, so the
+  /// tree is the same. `scan` is not needed after the call returns.
   void insert(const Scan& scan);
 
-  const Octree& tree() const { return tree_; }
-  Octree& tree() { return tree_; }
+  /// @brief The tree, every inserted scan merged (a pending merge finishes first).
+  const Octree& tree() const;
+  Octree& tree();
   const MapConfig& config() const { return config_; }
+  /// @brief Counters of every inserted scan; a pending merge adds its time to `merge_s`
+  /// when it finishes (at the next insert() or tree()).
   const InsertStats& stats() const { return stats_; }
   /// @brief The backend actually in use (never `automatic`).
   Backend backend() const { return backend_; }
 
  private:
+  /// Merges the scan whose updates wait in the second buffer, if any.
+  void finish_pending_merge() const;
+
   struct Impl;
   MapConfig config_;
   Backend backend_;
-  Octree tree_;
-  InsertStats stats_;
+  // Mutable: reading the tree or the stats finishes a pending merge first.
+  mutable Octree tree_;
+  mutable InsertStats stats_;
   std::unique_ptr<Impl> impl_;
 };
 

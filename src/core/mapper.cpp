@@ -6,16 +6,22 @@
 #include <tbb/global_control.h>
 
 #include <chrono>
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace octoray {
 
 struct Mapper::Impl {
   std::unique_ptr<tbb::global_control> thread_limit;
   std::unique_ptr<detail::UpdateStage> stage;
-  detail::ScanUpdates updates;
+  detail::ScanUpdates computing;  ///< the scan in stages 1-2
+  detail::ScanUpdates pending;    ///< computed, waiting for stage 3
+  bool has_pending = false;
   bool parallel_merge = true;
+  /// The device computes while the CPU merges; the CPU stages would only compete for cores.
+  bool double_buffered = false;
 };
 
 namespace {
@@ -52,29 +58,79 @@ Mapper::Mapper(const MapConfig& config, const MapperOptions& options)
   const auto params = detail::make_traversal_params(config.resolution_m, config.max_range_m);
   // The serial backend is the specification: nothing of it runs in parallel.
   impl_->parallel_merge = backend_ != Backend::serial;
+  impl_->double_buffered = backend_ == Backend::vulkan;
   impl_->stage = make_stage(backend_, params, options.device_index);
 }
 
 Mapper::~Mapper() = default;
 
 void Mapper::insert(const Scan& scan) {
-  auto start = std::chrono::steady_clock::now();
-  impl_->stage->compute(scan, impl_->updates);
+  Impl& impl = *impl_;
+  // The previous scan merges on another thread while this one is computed.
+  std::thread merging;
+  double merge_s = 0.0;
+  std::exception_ptr merge_error;
+  if (impl.double_buffered && impl.has_pending) {
+    merging = std::thread([&] {
+      try {
+        const auto merge_start = std::chrono::steady_clock::now();
+        tree_.apply_updates(impl.pending.updates, impl.parallel_merge);
+        merge_s = seconds_since(merge_start);
+      } catch (...) {
+        merge_error = std::current_exception();
+      }
+    });
+  }
+  auto finish_merging = [&] {
+    if (!merging.joinable()) return;
+    merging.join();
+    impl.has_pending = false;
+    stats_.merge_s += merge_s;
+    if (merge_error) std::rethrow_exception(merge_error);
+  };
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    impl.stage->compute(scan, impl.computing);
+  } catch (...) {
+    finish_merging();  // the tree then holds every scan before this one
+    throw;
+  }
   stats_.traverse_s += seconds_since(start);
+  finish_merging();
 
-  start = std::chrono::steady_clock::now();
-  tree_.apply_updates(impl_->updates.updates, impl_->parallel_merge);
-  stats_.merge_s += seconds_since(start);
-
+  const detail::ScanUpdates& computed = impl.computing;
   stats_.scans += 1;
   stats_.points += scan.points_world.size();
-  stats_.non_finite_points += impl_->updates.non_finite_points;
-  stats_.rays += impl_->updates.rays;
-  stats_.ray_steps += impl_->updates.ray_steps;
-  stats_.dropped_rays += impl_->updates.dropped_rays;
-  stats_.voxel_updates += impl_->updates.updates.size();
-  stats_.device_traverse_s += impl_->updates.device_traverse_s;
-  stats_.device_compact_s += impl_->updates.device_compact_s;
+  stats_.non_finite_points += computed.non_finite_points;
+  stats_.rays += computed.rays;
+  stats_.ray_steps += computed.ray_steps;
+  stats_.dropped_rays += computed.dropped_rays;
+  stats_.voxel_updates += computed.updates.size();
+  stats_.device_traverse_s += computed.device_traverse_s;
+  stats_.device_compact_s += computed.device_compact_s;
+
+  std::swap(impl.computing, impl.pending);
+  impl.has_pending = true;
+  if (!impl.double_buffered) finish_pending_merge();
 }
+
+void Mapper::finish_pending_merge() const {
+  if (!impl_->has_pending) return;
+  const auto start = std::chrono::steady_clock::now();
+  tree_.apply_updates(impl_->pending.updates, impl_->parallel_merge);
+  stats_.merge_s += seconds_since(start);
+  impl_->has_pending = false;
+}
+
+const Octree& Mapper::tree() const {
+  finish_pending_merge();
+  return tree_;
+}
+
+Octree& Mapper::tree() {
+  finish_pending_merge();
+  return tree_;
+}
+
 
 }  // namespace octoray
