@@ -20,6 +20,8 @@ octoray_add_test(exactness_test exactness_test.cpp)
 octoray_add_test(batch_update_test batch_update_test.cpp)
 octoray_add_test(readers_test readers_test.cpp)
 octoray_add_test(reader_errors_test reader_errors_test.cpp)
+octoray_add_test(tree_file_errors_test tree_file_errors_test.cpp)
+octoray_add_test(scan_memory_test scan_memory_test.cpp)
 
 octoray_add_test(update_sort_test update_sort_test.cpp)
 
@@ -50,7 +52,7 @@ if(OCTORAY_BUILD_APPS)
     OCTORAY_CLI_PATH="$<TARGET_FILE:octoray_cli>" OCTORAY_GRAPH2TREE_PATH="${OCTORAY_GRAPH2TREE}")
   add_dependencies(octoray_cli_test_support octoray_cli)
 
-  foreach(name cli_errors_test cli_inspect_test)
+  foreach(name cli_errors_test cli_inspect_test cli_long_run_test)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE octoray_cli_test_support)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
@@ -65,11 +67,14 @@ if(OCTORAY_BUILD_APPS)
 endif()
 
 # find_package(octoray) from another project, against an installed copy of this build.
-add_test(NAME find_package_consumer
-  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+# Not in a sanitizer build: its library needs the sanitizer runtime the consumer lacks.
+if(NOT OCTORAY_SANITIZE)
+  add_test(NAME find_package_consumer
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+            -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+endif()
 octoray_add_test(mls_update_test mls_update_test.cpp)
 octoray_add_test(mls_file_test mls_file_test.cpp)
 octoray_add_test(mls_elevation_test mls_elevation_test.cpp)

@@ -17,6 +17,8 @@ add_executable(octoray_cli
   mls_command.cpp
   mls_output.cpp
   info_command.cpp
+  checkpoint.cpp
+  stop_signal.cpp
   compare_command.cpp
   devices_command.cpp
   simulate_command.cpp
