@@ -11,7 +11,7 @@
 
 namespace octoray::bench {
 
-/// The bundled Ouster scans, posed as graph2tree poses them.
+/// The bundled Ouster scans, posed as graph2tree poses them (the library's .graph reader).
 const std::vector<Scan>& ouster_scans();
 
 /// Bytes currently allocated through malloc (mallinfo2), to measure a map's heap.
