@@ -68,15 +68,14 @@ class PlySource final : public ScanSource {
     header_ = read_ply_header(in_, name_);
     layout_ = find_vertex_layout(header_, name_);
     data_offset_ = static_cast<std::uint64_t>(in_.tellg());
-    if (options.pose_file) T_world_sensor_ = read_pose_matrix(*options.pose_file);
-    origin_world_ = T_world_sensor_ ? T_world_sensor_->apply(options.origin) : options.origin;
+    pose_ = OptionalPose(options.pose_file, options.origin);
   }
 
   std::optional<Scan> next() override {
     if (done_) return std::nullopt;
     done_ = true;
     Scan scan;
-    scan.origin_world = origin_world_;
+    scan.origin_world = pose_.origin_world;
     if (header_.format == PlyFormat::ascii) read_ascii(scan.points_world);
     else read_binary(scan.points_world);
     return scan;
@@ -87,7 +86,7 @@ class PlySource final : public ScanSource {
  private:
   void add_point(const Eigen::Vector3f& p_sensor, std::vector<Eigen::Vector3f>& points) const {
     if (is_no_return(p_sensor)) return;
-    points.push_back(T_world_sensor_ ? T_world_sensor_->apply(p_sensor) : p_sensor);
+    points.push_back(pose_.to_world(p_sensor));
   }
 
   const PlyElement& vertex() const { return header_.elements[layout_.element]; }
@@ -202,8 +201,7 @@ class PlySource final : public ScanSource {
   PlyHeader header_;
   VertexLayout layout_;
   std::uint64_t data_offset_ = 0;
-  std::optional<PoseF> T_world_sensor_;
-  Eigen::Vector3f origin_world_ = Eigen::Vector3f::Zero();
+  OptionalPose pose_;
   bool done_ = false;
 };
 

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace octoray::detail {
@@ -38,5 +39,21 @@ PoseF read_kitti_pose(const std::filesystem::path& poses_path, std::size_t line_
 /// A 4x4 row-major matrix (16 numbers, any line breaks, '#' comments) whose last row is
 /// 0 0 0 1, as small_gicp's T_target_source.txt.
 PoseF read_pose_matrix(const std::filesystem::path& path);
+
+/// The frame of a scan file that holds no pose (.ply, .xyz): the optional pose file of
+/// the options, and the sensor origin carried into the world by it.
+struct OptionalPose {
+  std::optional<PoseF> T_world_sensor;
+  Eigen::Vector3f origin_world = Eigen::Vector3f::Zero();
+
+  OptionalPose() = default;
+  OptionalPose(const std::optional<std::filesystem::path>& pose_file, const Eigen::Vector3f& origin_sensor) {
+    if (pose_file) T_world_sensor = read_pose_matrix(*pose_file);
+    origin_world = to_world(origin_sensor);
+  }
+  Eigen::Vector3f to_world(const Eigen::Vector3f& p_sensor) const {
+    return T_world_sensor ? T_world_sensor->apply(p_sensor) : p_sensor;
+  }
+};
 
 }  // namespace octoray::detail

@@ -19,15 +19,14 @@ class XyzSource final : public ScanSource {
   XyzSource(const std::filesystem::path& path, const ScanSourceOptions& options)
       : name_(path.string()), in_(path) {
     if (!in_) throw IoError(name_ + ": cannot open: " + std::strerror(errno));
-    if (options.pose_file) T_world_sensor_ = read_pose_matrix(*options.pose_file);
-    origin_world_ = T_world_sensor_ ? T_world_sensor_->apply(options.origin) : options.origin;
+    pose_ = OptionalPose(options.pose_file, options.origin);
   }
 
   std::optional<Scan> next() override {
     if (done_) return std::nullopt;
     done_ = true;
     Scan scan;
-    scan.origin_world = origin_world_;
+    scan.origin_world = pose_.origin_world;
     std::string line;
     std::vector<std::string_view> fields;
     for (std::size_t line_number = 1; std::getline(in_, line); ++line_number) {
@@ -44,7 +43,7 @@ class XyzSource final : public ScanSource {
       // The point count is known only at the end: check each doubling of the buffer.
       if (scan.points_world.size() == scan.points_world.capacity())
         check_scan_fits_memory(2 * scan.points_world.size() + 1, place.substr(0, place.size() - 2));
-      scan.points_world.push_back(T_world_sensor_ ? T_world_sensor_->apply(p_sensor) : p_sensor);
+      scan.points_world.push_back(pose_.to_world(p_sensor));
     }
     if (in_.bad()) throw IoError(name_ + ": read failed: " + std::strerror(errno));
     return scan;
@@ -55,8 +54,7 @@ class XyzSource final : public ScanSource {
  private:
   std::string name_;
   std::ifstream in_;
-  std::optional<PoseF> T_world_sensor_;
-  Eigen::Vector3f origin_world_ = Eigen::Vector3f::Zero();
+  OptionalPose pose_;
   bool done_ = false;
 };
 
