@@ -5,8 +5,9 @@
 // and the max-likelihood prune of .bt writing against OcTree's. MLS: mls_bench.cpp.
 #include "bench_data.hpp"
 
+#include "core/backend_table.hpp"
 #include "core/key_collector.hpp"
-#include "core/update_stage.hpp"
+#include "core/serial_stage.hpp"
 
 #include <octoray/octree.hpp>
 
@@ -42,14 +43,14 @@ void BM_OctoMapComputeUpdate(benchmark::State& state) {
 void BM_OctorayTraverseDedup(benchmark::State& state, Backend backend) {
   const Scan& scan = ouster_scans().front();
   const auto params = detail::make_traversal_params(kResolution, kMaxRange);
-  auto stage = backend == Backend::serial ? detail::make_serial_stage(params) : detail::make_tbb_stage(params);
+  auto stage = detail::make_update_stage(backend, params, 0, -1);
   detail::ScanUpdates updates;
   for (auto _ : state) {
     stage->compute(scan, updates);
     benchmark::DoNotOptimize(updates.updates.data());
   }
   state.counters["points/s"] = benchmark::Counter(double(scan.points_world.size()), benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["steps/s"] = benchmark::Counter(double(updates.ray_steps), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["steps/s"] = benchmark::Counter(double(updates.counters.ray_steps), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["updates"] = double(updates.updates.size());
 }
 
@@ -77,7 +78,7 @@ void BM_OctorayDedupOnly(benchmark::State& state) {
         scan.origin_world, point, params, [&](const Key& k) { keys.emplace_back(k, false); },
         [&](const Key& k) { keys.emplace_back(k, true); });
   detail::KeyCollector collector;
-  std::vector<VoxelUpdate> updates;
+  std::vector<detail::VoxelUpdate> updates;
   for (auto _ : state) {
     collector.clear();
     updates.clear();
@@ -108,7 +109,7 @@ void BM_OctorayMaxLikelihoodPrune(benchmark::State& state) {
   detail::ScanUpdates updates;
   detail::make_serial_stage(detail::make_traversal_params(kResolution, kMaxRange))->compute(scan, updates);
   Octree tree(kResolution, to_log_odds(config_at(kResolution, kMaxRange)));
-  tree.apply_updates(updates.updates, false);
+  detail::apply_updates(tree, updates.updates, false);
   for (auto _ : state) {
     state.PauseTiming();
     Octree copy(tree);
@@ -141,7 +142,7 @@ void BM_OctorayMerge(benchmark::State& state, bool parallel) {
   const MapConfig config = config_at(kResolution, kMaxRange);
   for (auto _ : state) {
     Octree tree(kResolution, to_log_odds(config));
-    tree.apply_updates(updates.updates, parallel);
+    detail::apply_updates(tree, updates.updates, parallel);
     benchmark::DoNotOptimize(tree.empty());
   }
   state.counters["updates/s"] = benchmark::Counter(double(updates.updates.size()), benchmark::Counter::kIsIterationInvariantRate);

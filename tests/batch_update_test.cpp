@@ -3,7 +3,7 @@
 // unique updates give the same tree in any order, and the thread count changes nothing.
 #include "support/octomap_oracle.hpp"
 
-#include "core/update_stage.hpp"
+#include "core/serial_stage.hpp"
 
 #include <octoray/io.hpp>
 #include <octoray/mapper.hpp>
@@ -34,9 +34,9 @@ TEST(BatchUpdate, ShuffledUpdateOrderGivesInsertPointCloudsTree) {
   std::mt19937 rng(11);
   for (const Scan& scan : scans) {
     stage->compute(scan, updates);
-    std::vector<VoxelUpdate> order = updates.updates;
+    std::vector<detail::VoxelUpdate> order = updates.updates;
     std::shuffle(order.begin(), order.end(), rng);
-    for (VoxelUpdate u : order) {
+    for (detail::VoxelUpdate u : order) {
       const Key key = key_from_morton(u >> 1);
       shuffled->updateNode(octomap::OcTreeKey(key.x, key.y, key.z), (u & 1) != 0, false);
     }

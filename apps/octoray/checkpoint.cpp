@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "checkpoint.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <octoray/io.hpp>
 
 #include <algorithm>
@@ -35,7 +37,7 @@ std::filesystem::path Checkpoints::tree_path(std::uint64_t scans_done) const {
 void Checkpoints::write(const Octree& tree, std::uint64_t scans_done) {
   const std::filesystem::path tree_file = tree_path(scans_done);
   write_ot(tree, tree_file);
-  write_file_atomically(sidecar_, [&](std::ostream& out) {
+  detail::write_atomically(sidecar_, [&](std::ostream& out) {
     out << kSidecarFirstLine << "\nscans_done " << scans_done << "\ntree " << tree_file.filename().string()
         << "\nparameters\n" << parameters_;
   });
@@ -85,7 +87,7 @@ Resumed Checkpoints::resume(double resolution_m, const LogOddsParams& params) {
 }
 
 void Checkpoints::remove_interrupted_writes() const {
-  // A kill in the middle of a write leaves its hidden temporary (see write_file_atomically).
+  // A kill in the middle of a write leaves its hidden temporary (see detail::write_atomically).
   const std::string prefix = "." + output_.filename().string() + ".checkpoint";
   const std::filesystem::path folder = output_.parent_path().empty() ? "." : output_.parent_path();
   std::error_code ignored;

@@ -9,6 +9,10 @@
 
 namespace octoray {
 
+namespace detail {
+struct ElevationGrid;
+}
+
 /// @brief Height estimate of an elevation-map cell.
 struct ElevationCell {
   float mean_m = 0.0f;
@@ -32,11 +36,9 @@ class ElevationMap {
   std::size_t cell_count() const;
   std::size_t memory_bytes() const;
 
-  struct Grid;  ///< storage, private (src/mls/elevation_map.cpp)
-
  private:
   double resolution_m_;
-  std::unique_ptr<Grid> grid_;
+  std::unique_ptr<detail::ElevationGrid> grid_;
 };
 
 /// @brief Cell classes of an extended elevation map (Pfaff et al.).

@@ -6,8 +6,6 @@
 
 #include <Eigen/Geometry>
 #include <filesystem>
-#include <functional>
-#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -30,11 +28,6 @@ void write_ot(const Octree& tree, const std::filesystem::path& path);
 void write_bt(const Octree& tree, const std::filesystem::path& path);
 /// @brief Writes .bt or .ot by the path's extension.
 void write_tree(const Octree& tree, const std::filesystem::path& path);
-
-/// @brief Writes a file through a temporary beside it, flushed to disk and renamed into
-/// place only when `write` has written all of it, so a crash or kill -9 at any moment leaves
-/// either the old file or the new one, never a partial file. Throws IoError naming `path`.
-void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
 
 /// @brief Reads an .ot or .bt file (by its first line); throws IoError on bad input.
 /// `params` gives the log-odds a .bt's leaves take (it stores no values).

@@ -13,6 +13,12 @@
 
 namespace octoray {
 
+class Octree;
+
+namespace detail {
+struct MlsGrid;
+}
+
 /// @brief One surface patch of a cell: the height of its top, that height's variance and
 /// how far the occupied interval reaches below the top (0 for a horizontal patch).
 struct Patch {
@@ -127,15 +133,18 @@ class MlsMap {
   /// @brief Same config and, cell by cell, bitwise-equal patches.
   friend bool operator==(const MlsMap& a, const MlsMap& b);
 
-  struct Grid;  ///< storage, private to the library (src/mls/mls_map.cpp)
-
  private:
   MlsConfig config_;
-  std::unique_ptr<Grid> grid_;
+  std::unique_ptr<detail::MlsGrid> grid_;
 };
 
 /// @brief Measurements of a scan under `config`'s sensor model and range limit.
 std::vector<Measurement> to_measurements(const Scan& scan, const MlsConfig& config);
+
+/// @brief An MLS map from an occupancy octree: each column of occupied voxels becomes
+/// patches by the batch rule, a voxel being a height at its centre with variance
+/// resolution^2 / 12. The map's resolution is the tree's; `config` gives the rest.
+MlsMap mls_from_octree(const Octree& tree, MlsConfig config = {});
 
 /// @brief The highest patch whose top is at or below z_m, if any.
 std::optional<Patch> surface_under(const MlsMap& map, double x_m, double y_m, double z_m);

@@ -3,7 +3,6 @@
 
 #include <octoray/io.hpp>
 #include <octoray/mls.hpp>
-#include <octoray/octree.hpp>
 #include <octoray/traversability.hpp>
 
 #include <filesystem>
@@ -39,10 +38,5 @@ std::optional<MlsLayer> parse_mls_layer(std::string_view name);
 /// @brief Renders `layer` as an RGB PNG; unknown cells are black.
 void write_mls_png(const MlsMap& map, const std::filesystem::path& path, MlsLayer layer,
                    const TraversabilityConfig& config = {});
-
-/// @brief An MLS map from an occupancy octree: each column of occupied voxels becomes
-/// patches by the batch rule, a voxel being a height at its centre with variance
-/// resolution^2 / 12. The map's resolution is the tree's; `config` gives the rest.
-MlsMap mls_from_octree(const Octree& tree, MlsConfig config = {});
 
 }  // namespace octoray

@@ -11,7 +11,6 @@
 #include <functional>
 #include <memory>
 #include <optional>
-#include <span>
 #include <vector>
 
 namespace octomap {
@@ -19,6 +18,11 @@ class OcTree;
 }
 
 namespace octoray {
+
+namespace detail {
+struct OctreeStorage;
+struct OctreeAccess;
+}  // namespace detail
 
 /// @brief Handle to one node of an Octree; valid until the tree is next modified.
 struct NodeRef {
@@ -53,13 +57,6 @@ struct PreorderNode {
   float log_odds = 0.0f;
   uint8_t child_mask = 0;
 };
-
-/// @brief An update of one voxel from one scan: the key's Morton code shifted left by
-/// one, with bit 0 set for a hit. Sorting these sorts by key in octree pre-order.
-using VoxelUpdate = uint64_t;
-inline VoxelUpdate make_update(const Key& key, bool occupied) {
-  return (morton_code(key) << 1) | (occupied ? 1u : 0u);
-}
 
 /// @brief A probabilistic occupancy octree of 16 levels, node for node the tree that
 /// octomap::OcTree builds. Children are stored as blocks of 8 nodes in arrays, one pool
@@ -108,11 +105,6 @@ class Octree {
   /// @brief Bounds of all leaves (voxel faces, not centres); nothing for an empty tree.
   std::optional<Bounds> metric_bounds() const;
 
-  /// @brief Applies one scan's sorted, unique updates: hits add `params.hit`, misses
-  /// `params.miss`, with OctoMap's clamping, early exit, expansion and pruning.
-  /// Subtrees of the root are updated in parallel when `parallel` is set.
-  void apply_updates(std::span<const VoxelUpdate> sorted_updates, bool parallel);
-
   /// @brief OctoMap's prune(): collapses equal leaf siblings level by level, bottom up,
   /// stopping at the first level where nothing collapses.
   void prune();
@@ -130,12 +122,11 @@ class Octree {
   /// @brief Same structure and bitwise-equal log-odds.
   friend bool operator==(const Octree& a, const Octree& b);
 
-  struct Impl;  ///< storage, private to the library (src/core/octree_storage.hpp)
-
  private:
+  friend struct detail::OctreeAccess;  // the library's own stages reach the storage
   double resolution_m_;
   LogOddsParams params_;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<detail::OctreeStorage> impl_;
 };
 
 }  // namespace octoray

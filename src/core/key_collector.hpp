@@ -5,7 +5,7 @@
 // order yields the scan's updates already sorted and unique, occupied winning.
 #pragma once
 
-#include <octoray/octree.hpp>
+#include "core/octree_update.hpp"
 
 #include <array>
 #include <cstdint>

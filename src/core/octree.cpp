@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "core/octree_storage.hpp"
+#include "core/ray_keys.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -23,12 +24,12 @@ int child_index_at(const Key& key, int depth) {
 }  // namespace
 
 Octree::Octree(double resolution_m, const LogOddsParams& params)
-    : resolution_m_(resolution_m), params_(params), impl_(std::make_unique<Impl>()) {
+    : resolution_m_(resolution_m), params_(params), impl_(std::make_unique<detail::OctreeStorage>()) {
   if (!(resolution_m > 0.0)) throw std::invalid_argument("octree resolution must be > 0");
 }
 Octree::Octree(const Octree& other)
     : resolution_m_(other.resolution_m_), params_(other.params_),
-      impl_(std::make_unique<Impl>(*other.impl_)) {}
+      impl_(std::make_unique<detail::OctreeStorage>(*other.impl_)) {}
 Octree& Octree::operator=(const Octree& other) {
   if (this != &other) *this = Octree(other);
   return *this;
@@ -71,17 +72,14 @@ std::optional<NodeHit> Octree::search(const Key& key, int max_depth) const {
 }
 
 std::optional<NodeHit> Octree::search(const Eigen::Vector3d& point_m, int max_depth) const {
-  const double inverse_resolution = 1.0 / resolution_m_;
-  const auto x = coord_to_key(point_m.x(), inverse_resolution);
-  const auto y = coord_to_key(point_m.y(), inverse_resolution);
-  const auto z = coord_to_key(point_m.z(), inverse_resolution);
-  if (!x || !y || !z) return std::nullopt;
-  return search(Key{*x, *y, *z}, max_depth);
+  const auto key = detail::point_to_key(point_m, 1.0 / resolution_m_);
+  if (!key) return std::nullopt;
+  return search(*key, max_depth);
 }
 
 namespace {
 template <class Visit>
-void visit_leaves(const Octree::Impl& impl, NodeRef ref, int depth, Key key, Visit& visit) {
+void visit_leaves(const detail::OctreeStorage& impl, NodeRef ref, int depth, Key key, Visit& visit) {
   const uint8_t mask = impl.child_mask(ref);
   if (mask == 0) {
     // `key` is the node's lower corner; OctoMap names a node by the voxel at its centre.
@@ -103,7 +101,7 @@ void visit_leaves(const Octree::Impl& impl, NodeRef ref, int depth, Key key, Vis
   }
 }
 
-void visit_preorder(const Octree::Impl& impl, NodeRef ref,
+void visit_preorder(const detail::OctreeStorage& impl, NodeRef ref,
                     const std::function<void(const PreorderNode&)>& visit) {
   const uint8_t mask = impl.child_mask(ref);
   visit(PreorderNode{impl.node(ref).log_odds, mask});
@@ -121,11 +119,11 @@ void Octree::for_each_node_preorder(const std::function<void(const PreorderNode&
 }
 
 namespace {
-void read_children(Octree::Impl& impl, NodeRef ref, uint8_t mask,
+void read_children(detail::OctreeStorage& impl, NodeRef ref, uint8_t mask,
                    const std::function<PreorderNode()>& next, int depth) {
   if (mask == 0) return;
   if (depth >= kTreeDepth) throw std::runtime_error("node below the finest tree level");
-  const uint32_t arena = Octree::Impl::child_arena(ref);
+  const uint32_t arena = detail::OctreeStorage::child_arena(ref);
   const uint32_t block = impl.arenas[arena].allocate_block(mask, 0.0f);
   impl.node(ref).children = block;
   for (int i = 0; i < 8; ++i) {
@@ -162,7 +160,7 @@ std::size_t Octree::leaf_count() const {
 }
 
 std::size_t Octree::memory_bytes() const {
-  std::size_t bytes = sizeof(Octree) + sizeof(Impl);
+  std::size_t bytes = sizeof(Octree) + sizeof(detail::OctreeStorage);
   for (const auto& arena : impl_->arenas) bytes += arena.memory_bytes();
   return bytes;
 }
@@ -185,7 +183,7 @@ std::optional<Bounds> Octree::metric_bounds() const {
 }
 
 namespace {
-bool same_subtree(const Octree::Impl& a, NodeRef ra, const Octree::Impl& b, NodeRef rb) {
+bool same_subtree(const detail::OctreeStorage& a, NodeRef ra, const detail::OctreeStorage& b, NodeRef rb) {
   const float va = a.node(ra).log_odds, vb = b.node(rb).log_odds;
   if (std::memcmp(&va, &vb, sizeof(float)) != 0) return false;
   const uint8_t mask = a.child_mask(ra);

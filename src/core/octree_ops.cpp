@@ -19,7 +19,7 @@ namespace {
 constexpr NodeRef kRootRef{kRootArena, 0};
 }
 
-bool Octree::Impl::prune_node(NodeRef ref) {
+bool detail::OctreeStorage::prune_node(NodeRef ref) {
   const Node& n = node(ref);
   if (n.children == kNoChildren) return false;
   const uint32_t arena = child_arena(ref);
@@ -35,7 +35,7 @@ bool Octree::Impl::prune_node(NodeRef ref) {
   return true;
 }
 
-void Octree::Impl::set_max_of_children(NodeRef ref) {
+void detail::OctreeStorage::set_max_of_children(NodeRef ref) {
   const uint8_t mask = child_mask(ref);
   float max_value = -std::numeric_limits<float>::max();
   for (int i = 0; i < 8; ++i)
@@ -43,12 +43,12 @@ void Octree::Impl::set_max_of_children(NodeRef ref) {
   node(ref).log_odds = max_value;
 }
 
-void Octree::Impl::expand_node(NodeRef ref) {
+void detail::OctreeStorage::expand_node(NodeRef ref) {
   const float value = node(ref).log_odds;
   node(ref).children = arenas[child_arena(ref)].allocate_block(0xFF, value);
 }
 
-void Octree::Impl::clear() {
+void detail::OctreeStorage::clear() {
   has_root = false;
   root = Node{};
   for (auto& arena : arenas) arena = detail::Arena{};
@@ -57,7 +57,7 @@ void Octree::Impl::clear() {
 namespace {
 // Visits the nodes at exactly `target_depth`, as OctoMap's level-wise recursions do.
 template <class Fn>
-void for_nodes_at_depth(Octree::Impl& impl, NodeRef ref, int depth, int target_depth, Fn& fn) {
+void for_nodes_at_depth(detail::OctreeStorage& impl, NodeRef ref, int depth, int target_depth, Fn& fn) {
   if (depth == target_depth) {
     fn(ref);
     return;
@@ -100,7 +100,7 @@ void Octree::to_max_likelihood() {
 }
 
 namespace {
-void update_inner_recursive(Octree::Impl& impl, NodeRef ref) {
+void update_inner_recursive(detail::OctreeStorage& impl, NodeRef ref) {
   if (!impl.has_children(ref)) return;
   const uint8_t mask = impl.child_mask(ref);
   for (int i = 0; i < 8; ++i)
@@ -115,13 +115,13 @@ void Octree::update_inner_occupancy() {
 
 namespace {
 void copy_from_octomap(const octomap::OcTree& source, const octomap::OcTreeNode* from,
-                       Octree::Impl& impl, NodeRef to) {
+                       detail::OctreeStorage& impl, NodeRef to) {
   impl.node(to).log_odds = from->getLogOdds();
   if (!source.nodeHasChildren(from)) return;
   uint8_t mask = 0;
   for (unsigned i = 0; i < 8; ++i)
     if (source.nodeChildExists(from, i)) mask |= static_cast<uint8_t>(1u << i);
-  impl.node(to).children = impl.arenas[Octree::Impl::child_arena(to)].allocate_block(mask, 0.0f);
+  impl.node(to).children = impl.arenas[detail::OctreeStorage::child_arena(to)].allocate_block(mask, 0.0f);
   for (unsigned i = 0; i < 8; ++i)
     if ((mask >> i) & 1) copy_from_octomap(source, source.getNodeChild(from, i), impl, impl.child(to, i));
 }

@@ -64,36 +64,33 @@ struct Arena {
   }
 };
 
-}  // namespace octoray::detail
-
-namespace octoray {
-
-struct Octree::Impl {
+/// An Octree's nodes: the root, and one arena per subtree of the root.
+struct OctreeStorage {
   bool has_root = false;
-  detail::Node root;
+  Node root;
   /// 0-7: the subtrees below each of the root's children; 8: the root's child block.
-  detail::Arena arenas[9];
+  Arena arenas[9];
 
   /// Arena that holds the children of `ref`.
   static uint32_t child_arena(NodeRef ref) {
-    if (ref.arena == detail::kRootArena) return detail::kTopArena;
-    if (ref.arena == detail::kTopArena) return ref.index;
+    if (ref.arena == kRootArena) return kTopArena;
+    if (ref.arena == kTopArena) return ref.index;
     return ref.arena;
   }
-  detail::Node& node(NodeRef ref) {
-    return ref.arena == detail::kRootArena ? root : arenas[ref.arena].node(ref.index);
+  Node& node(NodeRef ref) {
+    return ref.arena == kRootArena ? root : arenas[ref.arena].node(ref.index);
   }
-  const detail::Node& node(NodeRef ref) const {
-    return ref.arena == detail::kRootArena ? root : arenas[ref.arena].node(ref.index);
+  const Node& node(NodeRef ref) const {
+    return ref.arena == kRootArena ? root : arenas[ref.arena].node(ref.index);
   }
   uint8_t child_mask(NodeRef ref) const {
-    const detail::Node& n = node(ref);
-    return n.children == detail::kNoChildren ? 0 : arenas[child_arena(ref)].masks[n.children];
+    const Node& n = node(ref);
+    return n.children == kNoChildren ? 0 : arenas[child_arena(ref)].masks[n.children];
   }
   NodeRef child(NodeRef ref, int i) const {
     return NodeRef{child_arena(ref), node(ref).children * 8 + static_cast<uint32_t>(i)};
   }
-  bool has_children(NodeRef ref) const { return node(ref).children != detail::kNoChildren; }
+  bool has_children(NodeRef ref) const { return node(ref).children != kNoChildren; }
 
   /// OctoMap's pruneNode: collapses 8 equal leaf children into `ref`.
   bool prune_node(NodeRef ref);
@@ -104,4 +101,10 @@ struct Octree::Impl {
   void clear();
 };
 
-}  // namespace octoray
+/// The library's way into an Octree's private members (for stage 3 and other code in src/).
+struct OctreeAccess {
+  static OctreeStorage& storage(Octree& tree) { return *tree.impl_; }
+  static const OctreeStorage& storage(const Octree& tree) { return *tree.impl_; }
+};
+
+}  // namespace octoray::detail

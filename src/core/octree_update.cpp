@@ -3,6 +3,8 @@
 // pre-order, so consecutive ones share the walk from the root; each node on the walked
 // paths is pruned or set to the max of its children once, when the walk leaves it.
 // That ends in the same tree as OctoMap's per-update updateNode + prune (tests check it).
+#include "core/octree_update.hpp"
+
 #include "core/octree_storage.hpp"
 
 #include <tbb/parallel_for.h>
@@ -11,11 +13,7 @@
 #include <array>
 #include <bit>
 
-namespace octoray {
-
-using detail::kNoChildren;
-using detail::kRootArena;
-using detail::kTopArena;
+namespace octoray::detail {
 
 namespace {
 
@@ -44,7 +42,7 @@ int child_index(uint64_t morton, int depth) {
 }
 
 /// The frame's node is done with: prune it or take the max, then tell the parent.
-void leave(Octree::Impl& impl, std::array<Frame, kTreeDepth + 1>& stack, int depth) {
+void leave(OctreeStorage& impl, std::array<Frame, kTreeDepth + 1>& stack, int depth) {
   Frame& frame = stack[depth];
   if (!frame.dirty) return;
   if (depth < kTreeDepth && !impl.prune_node(frame.ref)) impl.set_max_of_children(frame.ref);
@@ -52,7 +50,7 @@ void leave(Octree::Impl& impl, std::array<Frame, kTreeDepth + 1>& stack, int dep
 }
 
 /// Applies the updates below one child of the root; returns whether anything changed.
-bool update_subtree(Octree::Impl& impl, const LogOddsParams& params, Frame top,
+bool update_subtree(OctreeStorage& impl, const LogOddsParams& params, Frame top,
                     std::span<const VoxelUpdate> updates) {
   std::array<Frame, kTreeDepth + 1> stack{};
   stack[1] = top;
@@ -72,7 +70,7 @@ bool update_subtree(Octree::Impl& impl, const LogOddsParams& params, Frame top,
     for (; depth < kTreeDepth; ++depth) {
       const NodeRef ref = stack[depth].ref;
       const int pos = child_index(morton, depth);
-      const uint32_t arena = Octree::Impl::child_arena(ref);
+      const uint32_t arena = OctreeStorage::child_arena(ref);
       bool child_is_new = false;
       if (!impl.has_children(ref)) {
         if (!stack[depth].is_new) {
@@ -89,13 +87,13 @@ bool update_subtree(Octree::Impl& impl, const LogOddsParams& params, Frame top,
         }
       } else if (!((impl.arenas[arena].masks[impl.node(ref).children] >> pos) & 1)) {
         impl.arenas[arena].masks[impl.node(ref).children] |= uint8_t(1u << pos);
-        impl.node(impl.child(ref, pos)) = detail::Node{};
+        impl.node(impl.child(ref, pos)) = Node{};
         child_is_new = true;
       }
       stack[depth + 1] = Frame{impl.child(ref, pos), child_is_new, false};
     }
     if (applies) {
-      detail::Node& leaf = impl.node(stack[depth].ref);
+      Node& leaf = impl.node(stack[depth].ref);
       if (stack[depth].is_new || !at_bound(leaf.log_odds, delta, params)) {
         leaf.log_odds = add_clamped(leaf.log_odds, delta, params);
         stack[depth].dirty = true;
@@ -108,17 +106,18 @@ bool update_subtree(Octree::Impl& impl, const LogOddsParams& params, Frame top,
 
 }  // namespace
 
-void Octree::apply_updates(std::span<const VoxelUpdate> sorted_updates, bool parallel) {
+void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bool parallel) {
   if (sorted_updates.empty()) return;
-  Impl& impl = *impl_;
+  OctreeStorage& impl = OctreeAccess::storage(tree);
+  const LogOddsParams& params = tree.params();
   const NodeRef root_ref{kRootArena, 0};
   if (!impl.has_root) {
     impl.has_root = true;
-    impl.root = detail::Node{};
+    impl.root = Node{};
   } else if (!impl.has_children(root_ref)) {
     // The whole tree is one pruned leaf: it changes only if some update passes its bound.
     const bool any_applies = std::any_of(sorted_updates.begin(), sorted_updates.end(), [&](VoxelUpdate u) {
-      return !at_bound(impl.root.log_odds, (u & 1) ? params_.hit : params_.miss, params_);
+      return !at_bound(impl.root.log_odds, (u & 1) ? params.hit : params.miss, params);
     });
     if (!any_applies) return;
     impl.expand_node(root_ref);
@@ -141,7 +140,7 @@ void Octree::apply_updates(std::span<const VoxelUpdate> sorted_updates, bool par
       is_new = true;
     } else if (!((impl.arenas[kTopArena].masks[impl.root.children] >> pos) & 1)) {
       impl.arenas[kTopArena].masks[impl.root.children] |= uint8_t(1u << pos);
-      impl.node(impl.child(root_ref, pos)) = detail::Node{};
+      impl.node(impl.child(root_ref, pos)) = Node{};
       is_new = true;
     }
     parts.push_back(Part{Frame{impl.child(root_ref, pos), is_new, false},
@@ -149,7 +148,7 @@ void Octree::apply_updates(std::span<const VoxelUpdate> sorted_updates, bool par
     begin = end;
   }
 
-  auto run = [&](std::size_t i) { parts[i].changed = update_subtree(impl, params_, parts[i].top, parts[i].updates); };
+  auto run = [&](std::size_t i) { parts[i].changed = update_subtree(impl, params, parts[i].top, parts[i].updates); };
   if (parallel && parts.size() > 1) {
     tbb::parallel_for(std::size_t{0}, parts.size(), run);
   } else {
@@ -160,4 +159,4 @@ void Octree::apply_updates(std::span<const VoxelUpdate> sorted_updates, bool par
   if (changed && !impl.prune_node(root_ref)) impl.set_max_of_children(root_ref);
 }
 
-}  // namespace octoray
+}  // namespace octoray::detail

@@ -4,7 +4,7 @@
 // that merges lists of several table flushes, occupied winning.
 #pragma once
 
-#include <octoray/octree.hpp>
+#include "core/octree_update.hpp"
 
 #include <vector>
 

@@ -67,11 +67,3 @@ void write_atomically(const std::filesystem::path& path, const std::function<voi
 }
 
 }  // namespace octoray::detail
-
-namespace octoray {
-
-void write_file_atomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
-  detail::write_atomically(path, write);
-}
-
-}  // namespace octoray

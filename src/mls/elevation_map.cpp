@@ -26,11 +26,14 @@ void fuse(ElevationCell& cell, const Measurement& m) {
 
 }  // namespace
 
-struct ElevationMap::Grid {
-  detail::TileMap<ElevationTile> tiles;
+namespace detail {
+struct ElevationGrid {
+  TileMap<ElevationTile> tiles;
 };
+}  // namespace detail
 
-ElevationMap::ElevationMap(double resolution_m) : resolution_m_(resolution_m), grid_(std::make_unique<Grid>()) {
+ElevationMap::ElevationMap(double resolution_m)
+    : resolution_m_(resolution_m), grid_(std::make_unique<detail::ElevationGrid>()) {
   if (!(resolution_m > 0.0)) throw std::invalid_argument("elevation map resolution must be positive");
 }
 ElevationMap::ElevationMap(ElevationMap&&) noexcept = default;

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include <octoray/mls_io.hpp>
+#include <octoray/mls.hpp>
+#include <octoray/octree.hpp>
 
 namespace octoray {
 

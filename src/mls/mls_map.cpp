@@ -13,14 +13,16 @@
 
 namespace octoray {
 
-struct MlsMap::Grid {
-  detail::TileMap<detail::PatchTile> tiles;
+namespace detail {
+struct MlsGrid {
+  TileMap<PatchTile> tiles;
 };
+}  // namespace detail
 
-MlsMap::MlsMap(const MlsConfig& config) : config_(config), grid_(std::make_unique<Grid>()) {
+MlsMap::MlsMap(const MlsConfig& config) : config_(config), grid_(std::make_unique<detail::MlsGrid>()) {
   if (!(config.resolution_m > 0.0)) throw std::invalid_argument("MLS resolution must be positive");
 }
-MlsMap::MlsMap(const MlsMap& other) : config_(other.config_), grid_(std::make_unique<Grid>()) {
+MlsMap::MlsMap(const MlsMap& other) : config_(other.config_), grid_(std::make_unique<detail::MlsGrid>()) {
   for (const auto& [key, tile] : other.grid_->tiles) grid_->tiles.get_or_create(key) = *tile;
 }
 MlsMap& MlsMap::operator=(const MlsMap& other) {
@@ -134,7 +136,7 @@ std::size_t MlsMap::patch_count() const {
 }
 
 std::size_t MlsMap::memory_bytes() const {
-  std::size_t bytes = sizeof(*this) + sizeof(Grid) + grid_->tiles.table_bytes();
+  std::size_t bytes = sizeof(*this) + sizeof(detail::MlsGrid) + grid_->tiles.table_bytes();
   for (const auto& [key, tile] : grid_->tiles) bytes += tile->memory_bytes();
   return bytes;
 }
