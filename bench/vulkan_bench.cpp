@@ -3,7 +3,7 @@
 // scans: whole insertion (stages 1-3) per backend, and stages 1-2 alone. Counters give
 // points/s, the ratio to OctoMap of the same run, and the stage breakdown (host wall
 // time, and for vulkan the GPU time of each kernel from timestamp queries).
-#include "core/update_stage.hpp"
+#include "core/backend_table.hpp"
 #include "support/octomap_oracle.hpp"
 
 #include <octoray/mapper.hpp>
@@ -130,7 +130,7 @@ void BM_UpdateStage(benchmark::State& state, Backend backend) {
     return;
   }
   const auto params = detail::make_traversal_params(kResolutionM, kMaxRangeM);
-  auto stage = backend == Backend::vulkan ? detail::make_vulkan_stage(params, -1) : detail::make_tbb_stage(params);
+  auto stage = detail::make_update_stage(backend, params, 0, -1);
   detail::ScanUpdates updates;
   double gpu_traverse_s = 0.0, gpu_compact_s = 0.0;
   for (auto _ : state) {

@@ -12,6 +12,8 @@ target_link_libraries(octoray PUBLIC octomap octomath)
 # Exactness with OctoMap needs IEEE float steps: no FMA contraction, no fast-math.
 target_compile_options(octoray PRIVATE -ffp-contract=off -Wall -Wextra)
 
+# The backend table names every backend's folder (and OCTORAY_HAVE_VULKAN picks its row).
+target_sources(octoray PRIVATE backend_table.cpp)
 add_subdirectory(core)
 add_subdirectory(tbb)
 add_subdirectory(io)

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The Vulkan stage returns exactly the serial stage's updates and counters, also when
 // scans are split into batches, the table grows, or the largest table must be flushed.
-#include "core/update_stage.hpp"
+#include "core/serial_stage.hpp"
 #include "support/octomap_oracle.hpp"
-#include "vulkan/validation.hpp"
+#include "support/vulkan_validation.hpp"
+#include "vulkan/vulkan_stage.hpp"
 
 #include <octoray/backend.hpp>
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <random>
 
 namespace octoray::detail {
@@ -19,12 +19,9 @@ class VulkanStageTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!backend_available(Backend::vulkan)) GTEST_SKIP() << backend_unavailable_reason(Backend::vulkan);
-    setenv(vk::kValidationEnv, "1", 0);  // unless the caller set it (gpu-check.sh: 0)
-    messages_before_ = vk::validation_message_count();
+    validation_.start();
   }
-  void TearDown() override {
-    if (!IsSkipped()) EXPECT_EQ(vk::validation_message_count(), messages_before_) << "Vulkan validation messages";
-  }
+  void TearDown() override { validation_.expect_no_messages(); }
 
   static void expect_same_as_serial(const std::vector<Scan>& scans, const TraversalParams& params,
                                     const VulkanStageLimits& limits) {
@@ -35,14 +32,11 @@ class VulkanStageTest : public ::testing::Test {
       serial->compute(scans[i], expected);
       vulkan->compute(scans[i], actual);
       EXPECT_EQ(actual.updates, expected.updates) << "scan " << i;
-      EXPECT_EQ(actual.rays, expected.rays) << "scan " << i;
-      EXPECT_EQ(actual.ray_steps, expected.ray_steps) << "scan " << i;
-      EXPECT_EQ(actual.dropped_rays, expected.dropped_rays) << "scan " << i;
-      EXPECT_EQ(actual.non_finite_points, expected.non_finite_points) << "scan " << i;
+      EXPECT_EQ(actual.counters, expected.counters) << "scan " << i;
     }
   }
 
-  uint64_t messages_before_ = 0;
+  test::VulkanValidation validation_;
 };
 
 Scan random_scan(std::size_t points, float extent_m, uint32_t seed) {

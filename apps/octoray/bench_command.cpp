@@ -28,7 +28,7 @@ struct BenchArgs {
 std::vector<Backend> chosen_backends(const std::vector<std::string>& names) {
   std::vector<Backend> backends;
   if (names.empty()) {
-    for (Backend b : {Backend::serial, Backend::tbb, Backend::vulkan})
+    for (Backend b : all_backends())
       if (backend_available(b)) backends.push_back(b);
     return backends;
   }
@@ -97,7 +97,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   bench->add_option("--backends", args->backends, "octoray backends, comma separated (default: all available)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"auto", "serial", "tbb", "vulkan"}));
+      ->check(CLI::IsMember(backend_choices()));
   bench->add_option("--threads", args->threads, "Thread counts of the parallel backends; 0: all cores")
       ->delimiter(',')
       ->check(CLI::NonNegativeNumber)

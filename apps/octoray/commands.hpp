@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace octoray::cli {
 
@@ -21,6 +23,8 @@ void add_devices_command(CLI::App& app, int& exit_code);
 
 /// Adds `--device N` to a command that maps (sets MapperOptions::device_index).
 void add_device_option(CLI::App& command, int& device_index);
+/// What `--backend` and `--backends` take: "auto" and every backend of the build.
+std::vector<std::string> backend_choices();
 void add_simulate_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 

@@ -9,12 +9,18 @@
 namespace octoray {
 
 /// @brief Where stages 1-2 (ray traversal, per-scan dedup) run. `automatic` picks
-/// vulkan when a usable device exists, else tbb.
+/// vulkan when a usable GPU exists, else tbb.
 enum class Backend { automatic, serial, tbb, vulkan };
 
+/// @brief "auto" or the backend's name, as `--backend` takes it.
 std::string_view to_string(Backend backend);
-/// @brief Parses "auto", "serial", "tbb" or "vulkan".
+/// @brief Parses "auto" or a name of all_backends().
 std::optional<Backend> parse_backend(std::string_view name);
+/// @brief Every backend this build knows (not `automatic`), available here or not, in the
+/// order lists show them: serial, tbb, vulkan.
+std::vector<Backend> all_backends();
+/// @brief What `backend` runs on, in a few words (for help texts).
+std::string_view backend_help(Backend backend);
 /// @brief Whether this build and machine can run `backend`.
 bool backend_available(Backend backend);
 /// @brief The backend `automatic` stands for on this machine: vulkan when a usable Vulkan

@@ -1,78 +1,99 @@
 // SPDX-License-Identifier: BSD-3-Clause
+// The public backend functions, answered by the backend table.
 #include <octoray/backend.hpp>
 
-#include "core/vulkan_probe.hpp"
+#include "core/backend_table.hpp"
+
+#include <stdexcept>
 
 namespace octoray {
 
+using detail::backend_entry;
+using detail::backend_table;
+using detail::BackendEntry;
+
 namespace detail {
-#ifndef OCTORAY_HAVE_VULKAN
-const VulkanProbe& probe_vulkan() {
-  static const VulkanProbe probe{{}, "this build has no Vulkan backend (OCTORAY_WITH_VULKAN=OFF)"};
-  return probe;
+
+const BackendEntry& backend_entry(Backend backend) {
+  for (const BackendEntry& entry : backend_table())
+    if (entry.backend == backend) return entry;
+  throw std::invalid_argument("no backend table row for backend " + std::to_string(static_cast<int>(backend)));
 }
-#endif
+
+std::unique_ptr<UpdateStage> make_update_stage(Backend backend, const TraversalParams& traversal, int threads,
+                                               int device_index) {
+  const BackendEntry& entry = backend_entry(backend);
+  if (const std::string why = entry.unavailable_reason(); !why.empty())
+    throw std::runtime_error("backend '" + std::string(entry.name) + "' is not available: " + why);
+  return entry.make_stage(StageOptions{traversal, threads, device_index});
+}
+
 }  // namespace detail
 
 std::string_view to_string(Backend backend) {
-  switch (backend) {
-    case Backend::automatic: return "auto";
-    case Backend::serial: return "serial";
-    case Backend::tbb: return "tbb";
-    case Backend::vulkan: return "vulkan";
-  }
+  if (backend == Backend::automatic) return "auto";
+  for (const BackendEntry& entry : backend_table())
+    if (entry.backend == backend) return entry.name;
   return "unknown";
 }
 
 std::optional<Backend> parse_backend(std::string_view name) {
-  for (Backend b : {Backend::automatic, Backend::serial, Backend::tbb, Backend::vulkan})
-    if (name == to_string(b)) return b;
+  if (name == "auto") return Backend::automatic;
+  for (const BackendEntry& entry : backend_table())
+    if (name == entry.name) return entry.backend;
   return std::nullopt;
 }
 
+std::vector<Backend> all_backends() {
+  std::vector<Backend> backends;
+  for (const BackendEntry& entry : backend_table()) backends.push_back(entry.backend);
+  return backends;
+}
+
+std::string_view backend_help(Backend backend) {
+  if (backend == Backend::automatic) return "the best available here, as `octoray devices` says";
+  return backend_entry(backend).help;
+}
+
 std::string backend_unavailable_reason(Backend backend) {
-  if (backend != Backend::vulkan) return {};
-  const auto& probe = detail::probe_vulkan();
-  if (!probe.error.empty()) return probe.error;
-  if (probe.devices.empty()) return "no Vulkan device found";
-  std::string reasons;
-  for (const ComputeDevice& device : probe.devices) {
-    if (device.usable) return {};
-    reasons += (reasons.empty() ? "" : "; ") + device.name + " " + device.reason;
-  }
-  return "no usable Vulkan device: " + reasons;
+  return backend == Backend::automatic ? std::string() : backend_entry(backend).unavailable_reason();
 }
 
 bool backend_available(Backend backend) { return backend_unavailable_reason(backend).empty(); }
 
-namespace {
-// `auto` wants a GPU: a CPU implementation of Vulkan (lavapipe) is slower than TBB on the
-// same cores, so it only runs when asked for by name.
-const ComputeDevice* auto_vulkan_device() {
-  for (const ComputeDevice& device : detail::probe_vulkan().devices)
-    if (device.usable && device.type != "CPU") return &device;
-  return nullptr;
-}
-}  // namespace
-
 Backend resolve_backend(Backend backend) {
   if (backend != Backend::automatic) return backend;
-  return auto_vulkan_device() != nullptr ? Backend::vulkan : Backend::tbb;
+  const BackendEntry* best = nullptr;
+  for (const BackendEntry& entry : backend_table()) {
+    if (entry.auto_rank == 0 || (best != nullptr && entry.auto_rank <= best->auto_rank)) continue;
+    if (entry.auto_offer().taken) best = &entry;
+  }
+  if (best == nullptr) throw std::logic_error("the backend table offers no backend for auto");
+  return best->backend;
 }
 
 std::string explain_backend(Backend requested) {
   const Backend resolved = resolve_backend(requested);
-  std::string line = "backend " + std::string(to_string(resolved));
-  if (requested == Backend::automatic) line = "backend auto: " + std::string(to_string(resolved));
-  if (resolved == Backend::vulkan) {
-    if (const ComputeDevice* device = auto_vulkan_device()) return line + " on " + device->name;
-    return line;
+  const BackendEntry& chosen = backend_entry(resolved);
+  std::string line = requested == Backend::automatic ? "backend auto: " : "backend ";
+  line += chosen.name;
+  if (chosen.auto_offer != nullptr) {
+    if (const detail::AutoOffer offer = chosen.auto_offer(); offer.taken && !offer.note.empty()) line += " " + offer.note;
   }
   if (requested != Backend::automatic) return line;
-  const std::string why = backend_unavailable_reason(Backend::vulkan);
-  return line + " (no Vulkan GPU: " + (why.empty() ? "only CPU implementations of Vulkan" : why) + ")";
+  // Why auto passed over the backends it prefers.
+  for (const BackendEntry& entry : backend_table())
+    if (entry.auto_rank > chosen.auto_rank) line += " (" + entry.auto_offer().note + ")";
+  return line;
 }
 
-std::vector<ComputeDevice> list_compute_devices() { return detail::probe_vulkan().devices; }
+std::vector<ComputeDevice> list_compute_devices() {
+  std::vector<ComputeDevice> devices;
+  for (const BackendEntry& entry : backend_table()) {
+    if (entry.devices == nullptr) continue;
+    for (ComputeDevice& device : entry.devices()) devices.push_back(std::move(device));
+  }
+  return devices;
+}
 
 }  // namespace octoray

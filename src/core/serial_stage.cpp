@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include "core/serial_stage.hpp"
+
 #include "core/key_collector.hpp"
-#include "core/update_stage.hpp"
+#include "core/trace_points.hpp"
 
 namespace octoray::detail {
 
@@ -11,27 +13,9 @@ class SerialStage final : public UpdateStage {
   explicit SerialStage(const TraversalParams& params) : params_(params) {}
 
   void compute(const Scan& scan, ScanUpdates& out) override {
-    out.clear();
     collector_.clear();
-    if (!is_finite(scan.origin_world)) {
-      out.non_finite_points = scan.points_world.size();
-      return;
-    }
-    for (const Eigen::Vector3f& point : scan.points_world) {
-      if (!is_finite(point)) {
-        ++out.non_finite_points;
-        continue;
-      }
-      ++out.rays;
-      const RayResult result = trace_point(
-          scan.origin_world, point, params_,
-          [&](const Key& key) {
-            collector_.add_free(key);
-            ++out.ray_steps;
-          },
-          [&](const Key& key) { collector_.add_occupied(key); });
-      if (result == RayResult::dropped) ++out.dropped_rays;
-    }
+    if (!begin_scan(scan, out)) return;
+    trace_points(scan.origin_world, scan.points_world, params_, collector_, out.counters);
     collector_.extract_sorted(out.updates);
   }
 

@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // TBB sibling of the serial stage: each thread traces a contiguous run of points into
-// its own KeyCollector; the bricks of all threads are then merged in Morton order.
+// its own KeyCollector; the bricks of all threads are then merged in Morton order. All of
+// it runs in the stage's own task arena, so its thread count leaves other work alone.
+#include "tbb/tbb_stage.hpp"
+
 #include "core/key_collector.hpp"
-#include "core/update_stage.hpp"
+#include "core/trace_points.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 
@@ -17,7 +21,7 @@ namespace {
 
 struct ThreadState {
   KeyCollector collector;
-  uint64_t rays = 0, ray_steps = 0, dropped_rays = 0, non_finite_points = 0;
+  RayCounters counters;
   bool used = false;
 };
 
@@ -28,21 +32,20 @@ struct BrickRef {
 
 class TbbStage final : public UpdateStage {
  public:
-  explicit TbbStage(const TraversalParams& params) : params_(params) {}
+  TbbStage(const TraversalParams& params, int threads)
+      : params_(params), arena_(threads > 0 ? threads : tbb::task_arena::automatic) {}
 
   void compute(const Scan& scan, ScanUpdates& out) override {
-    out.clear();
-    if (!is_finite(scan.origin_world)) {
-      out.non_finite_points = scan.points_world.size();
-      return;
-    }
-    for (ThreadState& state : states_) {
-      state.collector.clear();
-      state.rays = state.ray_steps = state.dropped_rays = state.non_finite_points = 0;
-      state.used = false;
-    }
-    trace(scan);
-    merge(out);
+    if (!begin_scan(scan, out)) return;
+    arena_.execute([&] {
+      for (ThreadState& state : states_) {
+        state.collector.clear();
+        state.counters = {};
+        state.used = false;
+      }
+      trace(scan);
+      merge(out);
+    });
   }
 
  private:
@@ -51,21 +54,8 @@ class TbbStage final : public UpdateStage {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 2048), [&](const auto& range) {
       ThreadState& state = states_.local();
       state.used = true;
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        if (!is_finite(points[i])) {
-          ++state.non_finite_points;
-          continue;
-        }
-        ++state.rays;
-        const RayResult result = trace_point(
-            scan.origin_world, points[i], params_,
-            [&](const Key& key) {
-              state.collector.add_free(key);
-              ++state.ray_steps;
-            },
-            [&](const Key& key) { state.collector.add_occupied(key); });
-        if (result == RayResult::dropped) ++state.dropped_rays;
-      }
+      trace_points(scan.origin_world, std::span(points).subspan(range.begin(), range.size()), params_,
+                   state.collector, state.counters);
     });
   }
 
@@ -73,10 +63,7 @@ class TbbStage final : public UpdateStage {
     bricks_.clear();
     for (ThreadState& state : states_) {
       if (!state.used) continue;
-      out.rays += state.rays;
-      out.ray_steps += state.ray_steps;
-      out.dropped_rays += state.dropped_rays;
-      out.non_finite_points += state.non_finite_points;
+      out.counters += state.counters;
       const auto codes = state.collector.brick_codes();
       for (std::size_t i = 0; i < codes.size(); ++i) bricks_.push_back({codes[i], &state.collector.brick(i)});
     }
@@ -115,6 +102,7 @@ class TbbStage final : public UpdateStage {
   }
 
   TraversalParams params_;
+  tbb::task_arena arena_;
   tbb::enumerable_thread_specific<ThreadState> states_;
   std::vector<BrickRef> bricks_;
   std::vector<std::vector<VoxelUpdate>> chunks_;
@@ -122,8 +110,8 @@ class TbbStage final : public UpdateStage {
 
 }  // namespace
 
-std::unique_ptr<UpdateStage> make_tbb_stage(const TraversalParams& params) {
-  return std::make_unique<TbbStage>(params);
+std::unique_ptr<UpdateStage> make_tbb_stage(const TraversalParams& params, int threads) {
+  return std::make_unique<TbbStage>(params, threads);
 }
 
 }  // namespace octoray::detail

@@ -35,7 +35,7 @@ set(vulkan_sources
   error.cpp
   instance.cpp
   physical_device.cpp
-  vulkan_probe.cpp
+  vulkan_backend.cpp
   vulkan_stage.cpp)
 # Vulkan structs are initialised as `T info{sType}`, the rest zeroed on purpose.
 set_source_files_properties(${vulkan_sources} TARGET_DIRECTORY octoray PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)

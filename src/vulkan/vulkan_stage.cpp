@@ -5,8 +5,9 @@
 // by further dispatches. A table that overflows is grown and the scan
 // rerun; at the largest table the table is flushed to the host and the batch rerun, so
 // no key is ever lost.
+#include "vulkan/vulkan_stage.hpp"
+
 #include "core/update_sort.hpp"
-#include "core/update_stage.hpp"
 #include "vulkan/buffer.hpp"
 #include "vulkan/command_stream.hpp"
 #include "vulkan/compute_pipeline.hpp"
@@ -67,11 +68,7 @@ class VulkanStage final : public UpdateStage {
   }
 
   void compute(const Scan& scan, ScanUpdates& out) override {
-    out.clear();
-    if (!is_finite(scan.origin_world)) {
-      out.non_finite_points = scan.points_world.size();
-      return;
-    }
+    if (!begin_scan(scan, out)) return;
     ensure_table(slots_for(scan));  // may use less of the buffer than the last scan: clears less
     double device_traverse_s = 0.0, device_compact_s = 0.0;
     while (!trace_scan(scan, out)) {
@@ -158,10 +155,8 @@ class VulkanStage final : public UpdateStage {
         table_needs_clear = true;
         continue;
       }
-      out.rays += counters->rays;
-      out.dropped_rays += counters->dropped_rays;
-      out.ray_steps += counters->ray_steps;
-      out.non_finite_points += counters->non_finite_points;
+      out.counters += RayCounters{counters->rays, counters->ray_steps, counters->dropped_rays,
+                                  counters->non_finite_points};
       begin += count;
       if (last && resumed) compact_now(out);
       if (last) append_compacted(out);

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The backend table: one row per backend, the only place that names every backend's folder.
+#include "core/backend_table.hpp"
+#include "core/serial_stage.hpp"
+#include "tbb/tbb_stage.hpp"
+#ifdef OCTORAY_HAVE_VULKAN
+#include "vulkan/vulkan_backend.hpp"
+#endif
+
+namespace octoray::detail {
+
+namespace {
+
+std::string runs_anywhere() { return {}; }
+AutoOffer always_taken() { return {true, {}}; }
+
+std::unique_ptr<UpdateStage> serial_stage(const StageOptions& options) { return make_serial_stage(options.traversal); }
+std::unique_ptr<UpdateStage> tbb_stage(const StageOptions& options) {
+  return make_tbb_stage(options.traversal, options.threads);
+}
+
+#ifdef OCTORAY_HAVE_VULKAN
+std::unique_ptr<UpdateStage> vulkan_stage(const StageOptions& options) {
+  return make_vulkan_stage(options.traversal, options.device_index);
+}
+#else
+std::string vulkan_not_built() { return "this build has no Vulkan backend (OCTORAY_WITH_VULKAN=OFF)"; }
+AutoOffer vulkan_refused() { return {false, "no Vulkan GPU: " + vulkan_not_built()}; }
+#endif
+
+constexpr BackendEntry kTable[] = {
+    // backend, name, help, unavailable reason, stage, double buffered, parallel merge, auto rank, auto offer, devices
+    {Backend::serial, "serial", "the reference, one thread", runs_anywhere, serial_stage, false, false, 0, nullptr,
+     nullptr},
+    {Backend::tbb, "tbb", "TBB on the CPU's cores", runs_anywhere, tbb_stage, false, true, 1, always_taken, nullptr},
+#ifdef OCTORAY_HAVE_VULKAN
+    {Backend::vulkan, "vulkan", "a Vulkan GPU, or lavapipe on the CPU", vulkan_unavailable_reason, vulkan_stage, true,
+     true, 2, vulkan_auto_offer, list_vulkan_devices},
+#else
+    {Backend::vulkan, "vulkan", "a Vulkan GPU, not in this build", vulkan_not_built, nullptr, true, true, 2,
+     vulkan_refused, nullptr},
+#endif
+};
+
+}  // namespace
+
+std::span<const BackendEntry> backend_table() { return kTable; }
+
+}  // namespace octoray::detail
