@@ -17,6 +17,7 @@ endfunction()
 
 octoray_add_test(octree_test octree_test.cpp)
 octoray_add_test(exactness_test exactness_test.cpp)
+octoray_add_test(mapper_test mapper_test.cpp)
 octoray_add_test(batch_update_test batch_update_test.cpp)
 octoray_add_test(readers_test readers_test.cpp)
 octoray_add_test(reader_errors_test reader_errors_test.cpp)
@@ -27,7 +28,9 @@ octoray_add_test(update_sort_test update_sort_test.cpp)
 
 if(OCTORAY_WITH_VULKAN)
   # Vulkan tests use the library's private validation switch and the generated SPIR-V.
-  target_compile_definitions(exactness_test PRIVATE OCTORAY_HAVE_VULKAN)
+  foreach(name exactness_test mapper_test)
+    target_compile_definitions(${name} PRIVATE OCTORAY_HAVE_VULKAN)
+  endforeach()
   octoray_add_test(vulkan_layout_test vulkan_layout_test.cpp)
   target_include_directories(vulkan_layout_test PRIVATE ${OCTORAY_SPIRV_INCLUDE_DIRS})
   add_dependencies(vulkan_layout_test octoray_spirv)

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <stdexcept>
+#include <string>
+
 namespace octoray {
 
 /// @brief Mapping parameters, defaulting to OctoMap's (graph2tree's) values.
@@ -15,6 +18,23 @@ struct MapConfig {
   double occupancy_threshold = 0.5;
 };
 
+/// @brief A parameter out of range; field() names the member (as "clamp_min").
+class InvalidConfig : public std::invalid_argument {
+ public:
+  InvalidConfig(std::string field, const std::string& message)
+      : std::invalid_argument(message), field_(std::move(field)) {}
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// @brief Checks what graph2tree checks, and that every value is a finite number:
+/// resolution_m > 0, max_range_m finite (negative: unlimited),
+/// 0 <= prob_miss < prob_hit <= 1, 0 <= clamp_min < clamp_max <= 1 and
+/// 0 <= occupancy_threshold <= 1. @throws InvalidConfig saying which value and why.
+void validate(const MapConfig& config);
+
 /// @brief The float log-odds OctoMap derives from a MapConfig's probabilities.
 struct LogOddsParams {
   float hit = 0.0f;
@@ -22,6 +42,7 @@ struct LogOddsParams {
   float clamp_min = 0.0f;
   float clamp_max = 0.0f;
   float occupied = 0.0f;  ///< a node is occupied when its log-odds >= this
+  friend bool operator==(const LogOddsParams&, const LogOddsParams&) = default;
 };
 
 /// @brief log(p / (1 - p)) rounded to float, as octomap::logodds computes it.
