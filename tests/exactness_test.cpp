@@ -1,18 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Every backend writes the .ot and .bt bytes that liboctomap writes for the same scans.
 #include "support/octomap_oracle.hpp"
+#include "support/vulkan_validation.hpp"
 
 #include <octoray/io.hpp>
 #include <octoray/mapper.hpp>
 
 #include <gtest/gtest.h>
 
-#ifdef OCTORAY_HAVE_VULKAN
-#include "vulkan/validation.hpp"
-#endif
-
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -33,21 +29,11 @@ std::string octoray_bytes(const Octree& tree, const std::string& extension) {
 class ExactnessTest : public ::testing::TestWithParam<Backend> {
  protected:
   void SetUp() override {
-    if (GetParam() != Backend::vulkan) return;
-    if (!backend_available(Backend::vulkan)) GTEST_SKIP() << backend_unavailable_reason(Backend::vulkan);
-#ifdef OCTORAY_HAVE_VULKAN
-    // Every Vulkan instance the mappers create runs under the Khronos validation layer.
-    setenv(vk::kValidationEnv, "1", 0);  // unless the caller set it (gpu-check.sh: 0)
-    validation_messages_before_ = vk::validation_message_count();
-#endif
+    if (!backend_available(GetParam())) GTEST_SKIP() << backend_unavailable_reason(GetParam());
+    if (GetParam() == Backend::vulkan) validation_.start();
   }
 
-  void TearDown() override {
-#ifdef OCTORAY_HAVE_VULKAN
-    if (GetParam() == Backend::vulkan)
-      EXPECT_EQ(vk::validation_message_count(), validation_messages_before_) << "Vulkan validation messages";
-#endif
-  }
+  void TearDown() override { validation_.expect_no_messages(); }
 
   void expect_same_as_octomap(const std::vector<Scan>& scans, const MapConfig& config) {
     Mapper mapper(config, MapperOptions{GetParam(), 0, -1});
@@ -60,7 +46,7 @@ class ExactnessTest : public ::testing::TestWithParam<Backend> {
     EXPECT_TRUE(octoray_bytes(mapper.tree(), ".bt") == expected_bt) << ".bt bytes differ";
   }
 
-  uint64_t validation_messages_before_ = 0;
+  test::VulkanValidation validation_;
 };
 
 MapConfig config_at(double resolution_m, double max_range_m) {
@@ -153,7 +139,7 @@ TEST_P(ExactnessTest, RepeatedScansReachClampAndPrune) {
   expect_same_as_octomap(scans, tight);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ExactnessTest, ::testing::Values(Backend::serial, Backend::tbb, Backend::vulkan),
+INSTANTIATE_TEST_SUITE_P(Backends, ExactnessTest, ::testing::ValuesIn(all_backends()),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include "commands.hpp"
 #include "progress.hpp"
 
+#include "core/clock.hpp"
+
 #include <octoray/io.hpp>
 #include <octoray/simulate.hpp>
 
@@ -67,7 +69,7 @@ int run_simulate(SimulateArgs args) {
   });
   progress.finish();
 
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = detail::seconds_since(start);
   std::cout << "wrote " << args.output.string() << ": " << trajectory.size() << " scans, " << points << " points ("
             << beams << " beams, " << misses << " without a hit within " << args.lidar.max_range_m << " m, "
             << (args.lidar.misses == MissPolicy::drop ? "dropped" : "placed just past max range") << ") in "

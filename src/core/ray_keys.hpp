@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Stage 1, the specification: OctoMap's computeRayKeys and computeUpdate for one point,
-// step for step in the same float and double arithmetic (see design.md section 2).
+// step for step in the same float and double arithmetic (docs/compatibility.md lists
+// what is reproduced).
 #pragma once
 
 #include <octoray/key.hpp>
@@ -22,7 +23,9 @@ inline TraversalParams make_traversal_params(double resolution_m, double max_ran
   return TraversalParams{resolution_m, 1.0 / resolution_m, max_range_m};
 }
 
-inline std::optional<Key> point_to_key(const Eigen::Vector3f& p, double inverse_resolution) {
+/// Key of a point of float or double coordinates, or nothing when one is outside the key range.
+template <typename Scalar>
+std::optional<Key> point_to_key(const Eigen::Matrix<Scalar, 3, 1>& p, double inverse_resolution) {
   const auto x = coord_to_key(p.x(), inverse_resolution);
   const auto y = coord_to_key(p.y(), inverse_resolution);
   const auto z = coord_to_key(p.z(), inverse_resolution);

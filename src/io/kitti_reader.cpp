@@ -34,7 +34,7 @@ std::size_t scan_index(const std::filesystem::path& path) {
   return index;
 }
 
-class KittiSource final : public ScanSource {
+class KittiSource final : public SingleScanSource {
  public:
   explicit KittiSource(const std::filesystem::path& path) : file_(path) {
     if (file_.size() % kRecordBytes != 0)
@@ -44,9 +44,7 @@ class KittiSource final : public ScanSource {
     T_world_sensor_ = read_kitti_pose(path.parent_path() / "poses.txt", scan_index(path), path.filename().string());
   }
 
-  std::optional<Scan> next() override {
-    if (done_) return std::nullopt;
-    done_ = true;
+  Scan read_scan() override {
     Scan scan;
     scan.origin_world = Eigen::Vector3f(T_world_sensor_.translation_m[0], T_world_sensor_.translation_m[1],
                                         T_world_sensor_.translation_m[2]);
@@ -67,12 +65,9 @@ class KittiSource final : public ScanSource {
     return scan;
   }
 
-  std::optional<std::size_t> size_hint() const override { return 1; }
-
  private:
   BinaryFile file_;
   PoseF T_world_sensor_;
-  bool done_ = false;
 };
 
 }  // namespace

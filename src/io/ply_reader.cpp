@@ -60,7 +60,7 @@ VertexLayout find_vertex_layout(const PlyHeader& header, const std::string& name
 
 bool is_no_return(const Eigen::Vector3f& p) { return p.x() == 0.0f && p.y() == 0.0f && p.z() == 0.0f; }
 
-class PlySource final : public ScanSource {
+class PlySource final : public SingleScanSource {
  public:
   PlySource(const std::filesystem::path& path, const ScanSourceOptions& options)
       : path_(path), name_(path.string()), in_(path, std::ios::binary) {
@@ -71,17 +71,13 @@ class PlySource final : public ScanSource {
     pose_ = OptionalPose(options.pose_file, options.origin);
   }
 
-  std::optional<Scan> next() override {
-    if (done_) return std::nullopt;
-    done_ = true;
+  Scan read_scan() override {
     Scan scan;
     scan.origin_world = pose_.origin_world;
     if (header_.format == PlyFormat::ascii) read_ascii(scan.points_world);
     else read_binary(scan.points_world);
     return scan;
   }
-
-  std::optional<std::size_t> size_hint() const override { return 1; }
 
  private:
   void add_point(const Eigen::Vector3f& p_sensor, std::vector<Eigen::Vector3f>& points) const {
@@ -202,7 +198,6 @@ class PlySource final : public ScanSource {
   VertexLayout layout_;
   std::uint64_t data_offset_ = 0;
   OptionalPose pose_;
-  bool done_ = false;
 };
 
 }  // namespace

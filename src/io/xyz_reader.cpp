@@ -14,7 +14,7 @@ namespace octoray::detail {
 
 namespace {
 
-class XyzSource final : public ScanSource {
+class XyzSource final : public SingleScanSource {
  public:
   XyzSource(const std::filesystem::path& path, const ScanSourceOptions& options)
       : name_(path.string()), in_(path) {
@@ -22,9 +22,7 @@ class XyzSource final : public ScanSource {
     pose_ = OptionalPose(options.pose_file, options.origin);
   }
 
-  std::optional<Scan> next() override {
-    if (done_) return std::nullopt;
-    done_ = true;
+  Scan read_scan() override {
     Scan scan;
     scan.origin_world = pose_.origin_world;
     std::string line;
@@ -49,13 +47,10 @@ class XyzSource final : public ScanSource {
     return scan;
   }
 
-  std::optional<std::size_t> size_hint() const override { return 1; }
-
  private:
   std::string name_;
   std::ifstream in_;
   OptionalPose pose_;
-  bool done_ = false;
 };
 
 }  // namespace
