@@ -25,7 +25,10 @@ add_executable(octoray_cli
   bench_command.cpp
   tree_diff.cpp)
 set_target_properties(octoray_cli PROPERTIES OUTPUT_NAME octoray)
-target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_bench_runner CLI11::CLI11)
+# The CLI is part of the project: it may use the library's private helpers (atomic writes,
+# stage timers) and its headers in src/.
+target_include_directories(octoray_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_bench_runner CLI11::CLI11 TBB::tbb)
 target_compile_options(octoray_cli PRIVATE -Wall -Wextra)
 
 install(TARGETS octoray_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,13 +9,14 @@
 #include "progress.hpp"
 #include "stop_signal.hpp"
 
+#include "core/clock.hpp"
+
 #include <octoray/io.hpp>
 #include <octoray/mapper.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
-#include <chrono>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
@@ -31,6 +32,8 @@ namespace octoray::cli {
 
 namespace {
 
+using detail::seconds_since;
+
 struct MapArgs {
   std::vector<std::filesystem::path> inputs;
   std::filesystem::path output;
@@ -38,55 +41,70 @@ struct MapArgs {
   std::string backend = "auto";
   int threads = 0;
   int device_index = -1;
-  std::vector<double> clamping;  // MIN MAX, when given
-  std::vector<double> sensor;    // MISS HIT, when given
-  std::vector<float> origin;     // X Y Z, when given
+  std::optional<std::array<double, 2>> clamping;  // MIN MAX
+  std::optional<std::array<double, 2>> sensor;    // MISS HIT
+  std::optional<std::array<float, 3>> origin;     // X Y Z
   std::filesystem::path pose_file;
-  std::vector<double> origin_shift;  // X Y Z subtracted from every point and origin, when given
+  std::optional<std::array<double, 3>> origin_shift;  // X Y Z subtracted from every point and origin
   std::uint64_t checkpoint_every = 0;  // scans; 0: no checkpoints
   bool resume = false;
   MlsOutputOptions mls;
 };
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+/// The option that sets a MapConfig field, to name in an error.
+std::string option_of(const std::string& field) {
+  if (field == "resolution_m") return "--resolution";
+  if (field == "max_range_m") return "--max-range";
+  if (field == "clamp_min" || field == "clamp_max") return "--clamping MIN MAX";
+  if (field == "prob_miss" || field == "prob_hit") return "--sensor MISS HIT";
+  return field;
 }
 
-/// graph2tree's checks, so no argument it rejects is accepted here.
-void check_parameters(const MapArgs& args) {
-  if (!(args.config.resolution_m > 0.0)) throw std::invalid_argument("--resolution must be positive");
-  const MapConfig& c = args.config;
-  if (!(c.clamp_min < c.clamp_max && c.clamp_min >= 0.0 && c.clamp_max <= 1.0))
-    throw std::invalid_argument("--clamping MIN MAX needs 0 <= MIN < MAX <= 1 (got " + std::to_string(c.clamp_min) +
-                                " " + std::to_string(c.clamp_max) + ")");
-  if (!(c.prob_miss < c.prob_hit && c.prob_miss >= 0.0 && c.prob_hit <= 1.0))
-    throw std::invalid_argument("--sensor MISS HIT needs 0 <= MISS < HIT <= 1 (got " + std::to_string(c.prob_miss) +
-                                " " + std::to_string(c.prob_hit) + ")");
+/// The map parameters with --clamping and --sensor applied, checked by the library's rules
+/// (graph2tree's, so no argument it rejects is accepted here).
+MapConfig map_config(const MapArgs& args) {
+  MapConfig config = args.config;
+  if (const auto& clamping = args.clamping) {
+    config.clamp_min = (*clamping)[0];
+    config.clamp_max = (*clamping)[1];
+  }
+  if (const auto& sensor = args.sensor) {
+    config.prob_miss = (*sensor)[0];
+    config.prob_hit = (*sensor)[1];
+  }
+  try {
+    validate(config);
+  } catch (const InvalidConfig& error) {
+    throw std::invalid_argument(option_of(error.field()) + ": " + error.what());
+  }
+  return config;
 }
 
 /// Fails before any mapping work when the output could not be written at the end.
-void check_output(const std::filesystem::path& output) {
+void check_output(const MapArgs& args) {
+  const std::filesystem::path& output = args.output;
   const std::string extension = output.extension().string();
   if (extension != ".ot" && extension != ".bt")
     throw IoError(output.string() + ": unknown octree extension '" + extension + "' (use .ot or .bt)");
   const std::filesystem::path folder = output.parent_path().empty() ? "." : output.parent_path();
   if (::access(folder.c_str(), W_OK) != 0)
     throw IoError(output.string() + ": cannot write: folder '" + folder.string() + "': " + std::strerror(errno));
+  if (!args.mls.path.empty() && (args.checkpoint_every > 0 || args.resume))
+    throw std::invalid_argument("--mls cannot be combined with --checkpoint-every or --resume: checkpoints hold the "
+                                "octree only");
 }
 
 /// Everything that decides the map, one "name value" a line: a checkpoint resumes only a
 /// run whose text is the same. Inputs are named absolutely, with their sizes.
-std::string map_parameters(const MapArgs& args) {
+std::string map_parameters(const MapArgs& args, const MapConfig& c) {
   std::ostringstream text;
   text.precision(17);
-  const MapConfig& c = args.config;
   text << "resolution_m " << c.resolution_m << "\nmax_range_m " << c.max_range_m << "\nprob_hit " << c.prob_hit
        << "\nprob_miss " << c.prob_miss << "\nclamp_min " << c.clamp_min << "\nclamp_max " << c.clamp_max
        << "\noccupancy_threshold " << c.occupancy_threshold << "\n";
-  if (args.origin.size() == 3) text << "origin " << args.origin[0] << " " << args.origin[1] << " " << args.origin[2] << "\n";
+  if (const auto& o = args.origin) text << "origin " << (*o)[0] << " " << (*o)[1] << " " << (*o)[2] << "\n";
   if (!args.pose_file.empty()) text << "pose " << std::filesystem::absolute(args.pose_file).string() << "\n";
-  if (args.origin_shift.size() == 3)
-    text << "origin_shift " << args.origin_shift[0] << " " << args.origin_shift[1] << " " << args.origin_shift[2] << "\n";
+  if (const auto& s = args.origin_shift) text << "origin_shift " << (*s)[0] << " " << (*s)[1] << " " << (*s)[2] << "\n";
   for (const auto& input : args.inputs) {
     std::error_code error;
     const auto bytes = std::filesystem::file_size(input, error);
@@ -95,9 +113,17 @@ std::string map_parameters(const MapArgs& args) {
   return text.str();
 }
 
+ScanSourceOptions source_options(const MapArgs& args) {
+  ScanSourceOptions options;
+  if (const auto& o = args.origin) options.origin = Eigen::Vector3f((*o)[0], (*o)[1], (*o)[2]);
+  if (!args.pose_file.empty()) options.pose_file = args.pose_file;
+  return options;
+}
+
 /// Moves a scan into the shifted frame: each coordinate minus the shift, computed in double
 /// and rounded once to float.
-void shift_scan(Scan& scan, const Eigen::Vector3d& shift_m) {
+void shift_scan(Scan& scan, const std::array<double, 3>& shift) {
+  const Eigen::Vector3d shift_m(shift[0], shift[1], shift[2]);
   const auto shifted = [&](const Eigen::Vector3f& p) { return (p.cast<double>() - shift_m).cast<float>().eval(); };
   scan.origin_world = shifted(scan.origin_world);
   for (Eigen::Vector3f& p : scan.points_world) p = shifted(p);
@@ -111,52 +137,41 @@ void warn_dropped_rays(const std::filesystem::path& input, std::size_t scan_inde
             << " m at this resolution; see --origin-shift)" << std::endl;
 }
 
-int run_map(MapArgs args) {
-  const auto start = std::chrono::steady_clock::now();
-  if (args.clamping.size() == 2) {
-    args.config.clamp_min = args.clamping[0];
-    args.config.clamp_max = args.clamping[1];
-  }
-  if (args.sensor.size() == 2) {
-    args.config.prob_miss = args.sensor[0];
-    args.config.prob_hit = args.sensor[1];
-  }
-  check_parameters(args);
-  check_output(args.output);
-  if (!args.mls.path.empty() && (args.checkpoint_every > 0 || args.resume))
-    throw std::invalid_argument("--mls cannot be combined with --checkpoint-every or --resume: checkpoints hold the "
-                                "octree only");
-  MlsOutput mls(args.mls, args.config.max_range_m);
+/// The Mapper of this run: a new one, or with --resume one that goes on from the last
+/// checkpoint, which holds the first `scans_done` scans.
+struct MapStart {
+  std::unique_ptr<Mapper> mapper;
+  std::uint64_t scans_done = 0;
+};
 
-  ScanSourceOptions source_options;
-  if (args.origin.size() == 3) source_options.origin = Eigen::Vector3f(args.origin[0], args.origin[1], args.origin[2]);
-  if (!args.pose_file.empty()) source_options.pose_file = args.pose_file;
-
+MapStart start_mapper(const MapArgs& args, const MapConfig& config, std::optional<Checkpoints>& checkpoints) {
   const Backend requested = *parse_backend(args.backend);  // CLI11 checked the name
-  Mapper mapper(args.config, MapperOptions{requested, args.threads, args.device_index});
-  if (requested == Backend::automatic) std::cout << explain_backend(requested) << "\n";
-
-  std::optional<Checkpoints> checkpoints;
-  if (args.checkpoint_every > 0 || args.resume) checkpoints.emplace(args.output, map_parameters(args));
-  std::uint64_t scans_to_skip = 0;
+  const MapperOptions options{requested, args.threads, args.device_index};
+  MapStart start;
   if (args.resume) {
-    Resumed resumed = checkpoints->resume(args.config.resolution_m, to_log_odds(args.config));
-    mapper.tree() = std::move(resumed.tree);
-    scans_to_skip = resumed.scans_done;
-    std::cout << "resuming after " << scans_to_skip << " scans from " << checkpoints->sidecar().string() << "\n";
+    Resumed resumed = checkpoints->resume(config.resolution_m, to_log_odds(config));
+    start.mapper = std::make_unique<Mapper>(config, std::move(resumed.tree), options);
+    start.scans_done = resumed.scans_done;
+  } else {
+    start.mapper = std::make_unique<Mapper>(config, options);
   }
-  const std::optional<Eigen::Vector3d> shift_m =
-      args.origin_shift.size() == 3
-          ? std::optional(Eigen::Vector3d(args.origin_shift[0], args.origin_shift[1], args.origin_shift[2]))
-          : std::nullopt;
+  if (requested == Backend::automatic) std::cout << explain_backend(requested) << "\n";
+  if (args.resume)
+    std::cout << "resuming after " << start.scans_done << " scans from " << checkpoints->sidecar().string() << "\n";
+  return start;
+}
 
-  MapTimes times;
+/// Reads every input and inserts each scan the checkpoint does not hold yet, until the end
+/// or a signal; returns the scans read, over all inputs (as checkpoints count them).
+std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutput& mls,
+                            std::optional<Checkpoints>& checkpoints, const StopOnSignal& stop, MapTimes& times) {
+  Mapper& mapper = *start.mapper;
+  const ScanSourceOptions options = source_options(args);
   ProgressBar progress;
-  const StopOnSignal stop;
-  std::uint64_t scans_total = 0;  // over all inputs, as checkpoints count them
+  std::uint64_t scans_total = 0;
   for (std::size_t input = 0; input < args.inputs.size() && !stop.signal(); ++input) {
     auto read_start = std::chrono::steady_clock::now();
-    const auto source = open_scan_source(args.inputs[input], source_options);
+    const auto source = open_scan_source(args.inputs[input], options);
     const auto scans_in_input = source->size_hint();
     std::size_t scans_done = 0;
     while (!stop.signal()) {
@@ -164,16 +179,15 @@ int run_map(MapArgs args) {
       if (!scan) break;
       times.read_s += seconds_since(read_start);
       ++scans_total;
-      if (scans_total > scans_to_skip) {  // else the checkpoint holds it already
-        if (shift_m) shift_scan(*scan, *shift_m);
+      if (scans_total > start.scans_done) {  // else the checkpoint holds it already
+        if (args.origin_shift) shift_scan(*scan, *args.origin_shift);
         const InsertStats before = mapper.stats();
         mapper.insert(*scan);
         mls.insert(*scan);
-        const std::uint64_t dropped = mapper.stats().dropped_rays - before.dropped_rays;
-        if (dropped > 0) {
+        if (const std::uint64_t dropped = mapper.stats().dropped_rays - before.dropped_rays; dropped > 0) {
           progress.finish();
           warn_dropped_rays(args.inputs[input], scans_done, dropped, mapper.stats().rays - before.rays,
-                            args.config.resolution_m);
+                            mapper.config().resolution_m);
         }
         if (args.checkpoint_every > 0 && scans_total % args.checkpoint_every == 0)
           checkpoints->write(mapper.tree(), scans_total);
@@ -190,16 +204,32 @@ int run_map(MapArgs args) {
     times.read_s += seconds_since(read_start);
   }
   progress.finish();
+  return scans_total;
+}
+
+int run_map(const MapArgs& args) {
+  const auto start_time = std::chrono::steady_clock::now();
+  const MapConfig config = map_config(args);
+  check_output(args);
+  MlsOutput mls(args.mls, config.max_range_m, args.threads);
+  std::optional<Checkpoints> checkpoints;
+  if (args.checkpoint_every > 0 || args.resume) checkpoints.emplace(args.output, map_parameters(args, config));
+  const MapStart start = start_mapper(args, config, checkpoints);
+  Mapper& mapper = *start.mapper;
+
+  MapTimes times;
+  const StopOnSignal stop;
+  const std::uint64_t scans_read = insert_inputs(args, start, mls, checkpoints, stop, times);
   // Stopped while skipping, the tree still holds the checkpoint's scans.
-  const std::uint64_t scans_in_tree = std::max(scans_total, scans_to_skip);
-  if (scans_total < scans_to_skip && !stop.signal())
-    throw IoError(checkpoints->sidecar().string() + ": the checkpoint holds " + std::to_string(scans_to_skip) +
-                  " scans but the inputs only " + std::to_string(scans_total));
+  const std::uint64_t scans_in_tree = std::max(scans_read, start.scans_done);
+  if (scans_read < start.scans_done && !stop.signal())
+    throw IoError(checkpoints->sidecar().string() + ": the checkpoint holds " + std::to_string(start.scans_done) +
+                  " scans but the inputs only " + std::to_string(scans_read));
 
   const auto write_start = std::chrono::steady_clock::now();
   write_tree(mapper.tree(), args.output);
   times.write_s = seconds_since(write_start);
-  times.total_s = seconds_since(start);
+  times.total_s = seconds_since(start_time);
   print_map_summary(std::cout, mapper, times, args.output);
   mls.write(std::cout);
   if (stop.signal()) {
@@ -213,7 +243,21 @@ int run_map(MapArgs args) {
   return kExitOk;
 }
 
+/// "auto = ...; serial = ...; ...": the backends of the table, for --help.
+std::string backend_help_text() {
+  std::string text = "Where rays are traversed: auto = " + std::string(backend_help(Backend::automatic));
+  for (Backend backend : all_backends())
+    text += "; " + std::string(to_string(backend)) + " = " + std::string(backend_help(backend));
+  return text;
+}
+
 }  // namespace
+
+std::vector<std::string> backend_choices() {
+  std::vector<std::string> names{"auto"};
+  for (Backend backend : all_backends()) names.emplace_back(to_string(backend));
+  return names;
+}
 
 void add_map_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<MapArgs>();
@@ -223,22 +267,20 @@ void add_map_command(CLI::App& app, int& exit_code) {
   map->add_option("--resolution", args->config.resolution_m, "Voxel edge in metres")->capture_default_str();
   map->add_option("--max-range", args->config.max_range_m, "Cut rays at this range in metres; negative: unlimited")
       ->capture_default_str();
-  map->add_option("--backend", args->backend, "Where rays are traversed")
-      ->check(CLI::IsMember({"auto", "serial", "tbb", "vulkan"}))
+  map->add_option("--backend", args->backend, backend_help_text())
+      ->check(CLI::IsMember(backend_choices()))
       ->capture_default_str();
   add_device_option(*map, args->device_index);
   add_mls_output_options(*map, args->mls);
   map->add_option("--threads", args->threads, "Worker threads; 0: all cores")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  map->add_option("--clamping", args->clamping, "Clamping probabilities MIN MAX (default 0.1192 0.971)")
-      ->expected(2);
-  map->add_option("--sensor", args->sensor, "Sensor model probabilities MISS HIT (default 0.4 0.7)")->expected(2);
-  map->add_option("--origin", args->origin, "Sensor origin X Y Z of .xyz/.ply scans (default 0 0 0)")->expected(3);
+  map->add_option("--clamping", args->clamping, "Clamping probabilities MIN MAX (default 0.1192 0.971)");
+  map->add_option("--sensor", args->sensor, "Sensor model probabilities MISS HIT (default 0.4 0.7)");
+  map->add_option("--origin", args->origin, "Sensor origin X Y Z of .xyz/.ply scans (default 0 0 0)");
   map->add_option("--pose", args->pose_file, "4x4 pose file of .ply/.xyz scans");
   map->add_option("--origin-shift", args->origin_shift,
-                  "Subtract X Y Z from every point and sensor origin (e.g. UTM data); the tree is in shifted coordinates")
-      ->expected(3);
+                  "Subtract X Y Z from every point and sensor origin (e.g. UTM data); the tree is in shifted coordinates");
   map->add_option("--checkpoint-every", args->checkpoint_every,
                   "Write the map so far (OUTPUT.checkpoint-N.ot + OUTPUT.checkpoint) every N scans")
       ->check(CLI::PositiveNumber);

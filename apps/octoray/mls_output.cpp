@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mls_output.hpp"
 
+#include "core/clock.hpp"
+
 #include <octoray/io.hpp>
 #include <octoray/mls_io.hpp>
 
 #include <cerrno>
-#include <chrono>
 #include <cstring>
 #include <ostream>
 #include <unistd.h>
@@ -22,7 +23,8 @@ void add_mls_output_options(CLI::App& command, MlsOutputOptions& options) {
       ->capture_default_str();
 }
 
-MlsOutput::MlsOutput(const MlsOutputOptions& options, double max_range_m) : path_(options.path) {
+MlsOutput::MlsOutput(const MlsOutputOptions& options, double max_range_m, int threads)
+    : path_(options.path), arena_(threads > 0 ? threads : tbb::task_arena::automatic) {
   if (path_.empty()) return;
   if (path_.extension() != ".mls") throw IoError(path_.string() + ": an MLS map is written as .mls");
   const std::filesystem::path folder = path_.parent_path().empty() ? "." : path_.parent_path();
@@ -38,8 +40,8 @@ MlsOutput::MlsOutput(const MlsOutputOptions& options, double max_range_m) : path
 void MlsOutput::insert(const Scan& scan) {
   if (!map_) return;
   const auto start = std::chrono::steady_clock::now();
-  map_->insert(scan);
-  insert_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  arena_.execute([&] { map_->insert(scan); });
+  insert_s_ += detail::seconds_since(start);
 }
 
 void MlsOutput::write(std::ostream& out) {

@@ -7,6 +7,7 @@
 #include <octoray/mls.hpp>
 
 #include <CLI/CLI.hpp>
+#include <tbb/task_arena.h>
 
 #include <filesystem>
 #include <iosfwd>
@@ -26,7 +27,8 @@ void add_mls_output_options(CLI::App& command, MlsOutputOptions& options);
 class MlsOutput {
  public:
   /// Throws before any mapping work when the output cannot be written at the end.
-  MlsOutput(const MlsOutputOptions& options, double max_range_m);
+  /// `threads`: as --threads, the map's own task arena; 0: all cores.
+  MlsOutput(const MlsOutputOptions& options, double max_range_m, int threads);
   void insert(const Scan& scan);
   /// Writes the map and one summary line to `out`; nothing when --mls was not given.
   void write(std::ostream& out);
@@ -34,6 +36,7 @@ class MlsOutput {
  private:
   std::filesystem::path path_;
   std::optional<MlsMap> map_;
+  tbb::task_arena arena_;
   double insert_s_ = 0.0;
 };
 
