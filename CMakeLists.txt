@@ -2,7 +2,6 @@
 cmake_minimum_required(VERSION 3.22)
 project(octoray VERSION 0.1.0 LANGUAGES CXX)
 
-option(OCTORAY_WITH_TBB "Build the TBB backend" ON)
 option(OCTORAY_WITH_VULKAN "Build the Vulkan compute backend" ON)
 option(OCTORAY_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(OCTORAY_BUILD_BENCH "Build the Google Benchmark binaries" ON)
