@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The bundled Ouster scans at the fine resolutions of issue 2, byte for byte against
+// The bundled Ouster scans at 0.1 m and 0.05 m, byte for byte against
 // liboctomap. Minutes and gigabytes in OctoMap: labelled `long`, outside the default run.
 #include "support/octomap_oracle.hpp"
 
