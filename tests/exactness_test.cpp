@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Every backend writes the .ot and .bt bytes that liboctomap writes for the same scans.
 #include "support/octomap_oracle.hpp"
-#include "support/vulkan_validation.hpp"
+#include "support/backend_test.hpp"
 
 #include <octoray/io.hpp>
 #include <octoray/mapper.hpp>
@@ -26,15 +26,8 @@ std::string octoray_bytes(const Octree& tree, const std::string& extension) {
   return bytes;
 }
 
-class ExactnessTest : public ::testing::TestWithParam<Backend> {
+class ExactnessTest : public test::BackendTest {
  protected:
-  void SetUp() override {
-    if (!backend_available(GetParam())) GTEST_SKIP() << backend_unavailable_reason(GetParam());
-    if (GetParam() == Backend::vulkan) validation_.start();
-  }
-
-  void TearDown() override { validation_.expect_no_messages(); }
-
   void expect_same_as_octomap(const std::vector<Scan>& scans, const MapConfig& config) {
     Mapper mapper(config, MapperOptions{GetParam(), 0, -1});
     for (const Scan& scan : scans) mapper.insert(scan);
@@ -45,8 +38,6 @@ class ExactnessTest : public ::testing::TestWithParam<Backend> {
     EXPECT_TRUE(octoray_bytes(mapper.tree(), ".ot") == expected_ot) << ".ot bytes differ";
     EXPECT_TRUE(octoray_bytes(mapper.tree(), ".bt") == expected_bt) << ".bt bytes differ";
   }
-
-  test::VulkanValidation validation_;
 };
 
 MapConfig config_at(double resolution_m, double max_range_m) {
@@ -139,8 +130,7 @@ TEST_P(ExactnessTest, RepeatedScansReachClampAndPrune) {
   expect_same_as_octomap(scans, tight);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, ExactnessTest, ::testing::ValuesIn(all_backends()),
-                         [](const auto& info) { return std::string(to_string(info.param)); });
+INSTANTIATE_TEST_SUITE_P(Backends, ExactnessTest, ::testing::ValuesIn(all_backends()), test::backend_name);
 
 }  // namespace
 }  // namespace octoray

@@ -3,7 +3,7 @@
 // side by side), flush() of a double-buffered backend, going on from an initial tree, and
 // the checks of its parameters.
 #include "support/octomap_oracle.hpp"
-#include "support/vulkan_validation.hpp"
+#include "support/backend_test.hpp"
 
 #include "core/backend_table.hpp"
 
@@ -74,17 +74,9 @@ TEST(Mapper, MappersOfDifferentThreadCountsSideBySide) {
   EXPECT_TRUE(alone_one == alone_three);
 }
 
-class MapperBackendTest : public ::testing::TestWithParam<Backend> {
+class MapperBackendTest : public test::BackendTest {
  protected:
-  void SetUp() override {
-    if (!backend_available(GetParam())) GTEST_SKIP() << backend_unavailable_reason(GetParam());
-    if (GetParam() == Backend::vulkan) validation_.start();
-  }
-  void TearDown() override { validation_.expect_no_messages(); }
-
   MapperOptions options() const { return MapperOptions{GetParam(), 0, -1}; }
-
-  test::VulkanValidation validation_;
 };
 
 TEST_P(MapperBackendTest, FlushFinishesThePendingMerge) {
@@ -115,8 +107,7 @@ TEST_P(MapperBackendTest, GoesOnFromAnInitialTree) {
   EXPECT_EQ(resumed.stats().scans, 1u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, MapperBackendTest, ::testing::ValuesIn(all_backends()),
-                         [](const auto& info) { return std::string(to_string(info.param)); });
+INSTANTIATE_TEST_SUITE_P(Backends, MapperBackendTest, ::testing::ValuesIn(all_backends()), test::backend_name);
 
 TEST(Mapper, RefusesAnInitialTreeOfOtherParameters) {
   const MapConfig config = ouster_config();
