@@ -25,7 +25,7 @@ inline TraversalParams make_traversal_params(double resolution_m, double max_ran
 
 /// Key of a point of float or double coordinates, or nothing when one is outside the key range.
 template <typename Scalar>
-std::optional<Key> point_to_key(const Eigen::Matrix<Scalar, 3, 1>& p, double inverse_resolution) {
+inline std::optional<Key> point_to_key(const Eigen::Matrix<Scalar, 3, 1>& p, double inverse_resolution) {
   const auto x = coord_to_key(p.x(), inverse_resolution);
   const auto y = coord_to_key(p.y(), inverse_resolution);
   const auto z = coord_to_key(p.z(), inverse_resolution);
