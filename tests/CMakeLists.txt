@@ -95,3 +95,12 @@ if(TARGET octoray_bench_runner)
            COMMAND ${CMAKE_COMMAND} -DOCTORAY=$<TARGET_FILE:octoray_cli> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_bench -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_test.cmake)
 endif()
+
+# Queries on an Octree (ray casts, ray keys, single updates, leaf ranges, change
+# detection, concurrent readers) against liboctomap on the same tree.
+octoray_add_test(ray_cast_test ray_cast_test.cpp)
+octoray_add_test(node_update_test node_update_test.cpp)
+octoray_add_test(change_detection_test change_detection_test.cpp)
+if(OCTORAY_WITH_VULKAN)
+  target_compile_definitions(change_detection_test PRIVATE OCTORAY_HAVE_VULKAN)
+endif()

@@ -48,6 +48,9 @@ struct LogOddsParams {
 /// @brief log(p / (1 - p)) rounded to float, as octomap::logodds computes it.
 float logodds(double probability);
 
+/// @brief 1 - 1 / (1 + exp(log_odds)), as octomap::probability; inverse of logodds.
+double probability(double log_odds);
+
 /// @brief Converts every probability of `config`, as OcTree's setters do.
 LogOddsParams to_log_odds(const MapConfig& config);
 

@@ -3,6 +3,9 @@
 
 #include <octoray/config.hpp>
 #include <octoray/key.hpp>
+#include <octoray/leaf_range.hpp>
+#include <octoray/node_ref.hpp>
+#include <octoray/ray_cast.hpp>
 
 #include <Eigen/Core>
 #include <array>
@@ -11,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace octomap {
@@ -23,13 +27,6 @@ namespace detail {
 struct OctreeStorage;
 struct OctreeAccess;
 }  // namespace detail
-
-/// @brief Handle to one node of an Octree; valid until the tree is next modified.
-struct NodeRef {
-  uint32_t arena = 0;
-  uint32_t index = 0;
-  friend bool operator==(const NodeRef&, const NodeRef&) = default;
-};
 
 /// @brief A node found by Octree::search: its handle, log-odds and depth (0 = root).
 struct NodeHit {
@@ -58,9 +55,24 @@ struct PreorderNode {
   uint8_t child_mask = 0;
 };
 
+/// @brief A key whose leaf changed since the last reset_change_detection(), with
+/// OctoMap's changedKeys() value: true = the leaf was created, false = its occupancy
+/// flipped (a second flip removes the key again).
+struct KeyChange {
+  Key key;
+  bool created = false;
+  friend bool operator==(const KeyChange&, const KeyChange&) = default;
+};
+
 /// @brief A probabilistic occupancy octree of 16 levels, node for node the tree that
 /// octomap::OcTree builds. Children are stored as blocks of 8 nodes in arrays, one pool
 /// for each of the root's 8 subtrees (so they can be updated in parallel).
+///
+/// Threads: every const member function only reads the tree and keeps no cache, so any
+/// number of threads may call const members (search, cast_ray, cast_rays, leaves,
+/// compute_ray_keys, occupancy, ...) on one tree at the same time, as long as no thread
+/// modifies it meanwhile (a non-const member, a Mapper inserting into it, assignment).
+/// A writer needs the tree to itself; leaf iterators and NodeRefs end with the write.
 class Octree {
  public:
   Octree(double resolution_m, const LogOddsParams& params);
@@ -85,6 +97,73 @@ class Octree {
   std::optional<NodeHit> search(const Key& key, int max_depth = kTreeDepth) const;
   /// @brief Node at a metric point (nothing outside the key range or unknown space).
   std::optional<NodeHit> search(const Eigen::Vector3d& point_m, int max_depth = kTreeDepth) const;
+
+  /// @brief OcTree::coordToKeyChecked: nothing outside [0, 65535] (or for NaN).
+  std::optional<Key> coord_to_key(const Eigen::Vector3d& point_m) const;
+  /// @brief coordToKeyChecked(point, depth): the key of the depth-`depth` node's centre.
+  std::optional<Key> coord_to_key(const Eigen::Vector3d& point_m, int depth) const;
+  /// @brief OcTree::keyToCoord(key): the finest voxel's centre, in double per axis.
+  Eigen::Vector3d key_to_coord(const Key& key) const;
+  /// @brief keyToCoord(key, depth) per axis: centre of the depth-`depth` node holding key.
+  Eigen::Vector3d key_to_coord(const Key& key, int depth) const;
+  /// @brief OcTree::adjustKeyAtDepth: the centre key of the depth-`depth` node of `key`.
+  static Key adjust_key_at_depth(const Key& key, int depth);
+  /// @brief OcTree::getNodeSize: edge of a node at `depth` (0 = root), in metres.
+  double node_size_m(int depth) const;
+
+  /// @brief Occupancy probability of the node at a point (OcTreeNode::getOccupancy);
+  /// nothing in unknown space or outside the key range.
+  std::optional<double> occupancy(const Eigen::Vector3d& point_m) const;
+
+  /// @brief OcTree::updateNode(key, log_odds_delta, lazy): early exit at the clamp bound,
+  /// add and clamp, expand a pruned leaf, then (unless `lazy`) prune or take the max on
+  /// the way up. Returns the node that now holds the key's value.
+  NodeHit update_node(const Key& key, float log_odds_delta, bool lazy = false);
+  /// @brief updateNode(key, occupied, lazy): adds params().hit or params().miss.
+  NodeHit update_node(const Key& key, bool occupied, bool lazy = false);
+  /// @brief updateNode(point, ...); nothing (and no change) outside the key range.
+  std::optional<NodeHit> update_node(const Eigen::Vector3d& point_m, float log_odds_delta, bool lazy = false);
+  std::optional<NodeHit> update_node(const Eigen::Vector3d& point_m, bool occupied, bool lazy = false);
+  /// @brief OcTree::insertRay(origin, end, max_range, lazy): a miss for each key of
+  /// compute_ray_keys and a hit at `end`; a ray longer than max_range_m (> 0) is cut
+  /// there and gets no hit. False (nothing changed) when the ray leaves the key range.
+  bool insert_ray(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& end_m, double max_range_m = -1.0,
+                  bool lazy = false);
+  /// @brief OcTree::computeRayKeys: the voxels from `origin_m` up to, not including, the
+  /// voxel of `end_m`, origin first; false (and no keys) when either is out of range.
+  bool compute_ray_keys(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& end_m, std::vector<Key>& keys) const;
+
+  /// @brief OcTree::castRay: walks from the origin's voxel along `direction` to the first
+  /// occupied voxel (hit = true, end = its centre). Stops with hit = false at an unknown
+  /// voxel (unless `ignore_unknown`), beyond `max_range_m` (when > 0, with end the first
+  /// voxel beyond), at the edge of the key range, or at once for a zero direction.
+  RayHit cast_ray(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& direction, bool ignore_unknown = false,
+                  double max_range_m = -1.0) const;
+  /// @brief cast_ray for each ray, in parallel on a task arena of `threads` threads (0: all
+  /// cores); hits in input order. RayCaster keeps the arena for repeated batches.
+  std::vector<RayHit> cast_rays(std::span<const Ray> rays, bool ignore_unknown = false, double max_range_m = -1.0,
+                                int threads = 0) const;
+
+  /// @brief Leaves in pre-order (child 0 first), nodes at `max_depth` counting as leaves,
+  /// as OcTree::begin_leafs(max_depth); max_depth 0 means 16, as in OctoMap.
+  LeafRange leaves(int max_depth = kTreeDepth) const;
+  /// @brief As OcTree::begin_leafs_bbx(min_key, max_key, max_depth): the leaves whose
+  /// node overlaps the box by OctoMap's test (which also takes a node whose upper face
+  /// touches box.min), in the same order. A tree that is one leaf yields it regardless.
+  LeafRange leaves_in(const KeyBox& box, int max_depth = kTreeDepth) const;
+  /// @brief begin_leafs_bbx(min, max, max_depth): the box's corners through
+  /// coord_to_key; empty when either is outside the key range.
+  LeafRange leaves_in(const Eigen::Vector3d& min_m, const Eigen::Vector3d& max_m, int max_depth = kTreeDepth) const;
+
+  /// @brief OcTree::enableChangeDetection. While on, update_node, insert_ray and every
+  /// scan a Mapper merges record their leaves' changes.
+  void enable_change_detection(bool enabled);
+  bool change_detection_enabled() const;
+  /// @brief OcTree::resetChangeDetection: forgets the changes recorded so far.
+  void reset_change_detection();
+  /// @brief OcTree::changedKeys, sorted by key in pre-order (OctoMap's map is unordered).
+  std::vector<KeyChange> changed_keys() const;
+  std::size_t changed_key_count() const;
 
   std::optional<NodeRef> root() const;
   bool has_children(NodeRef node) const;

@@ -2,9 +2,13 @@ target_sources(octoray PRIVATE
   backend.cpp
   config.cpp
   key_collector.cpp
+  leaf_range.cpp
   mapper.cpp
+  node_update.cpp
   octree.cpp
+  octree_keys.cpp
   octree_ops.cpp
   octree_update.cpp
+  ray_cast.cpp
   serial_stage.cpp
   update_sort.cpp)

@@ -47,6 +47,8 @@ float logodds(double probability) {
   return static_cast<float>(std::log(probability / (1.0 - probability)));
 }
 
+double probability(double log_odds) { return 1.0 - (1.0 / (1.0 + std::exp(log_odds))); }
+
 LogOddsParams to_log_odds(const MapConfig& config) {
   return LogOddsParams{logodds(config.prob_hit), logodds(config.prob_miss), logodds(config.clamp_min),
                        logodds(config.clamp_max), logodds(config.occupancy_threshold)};

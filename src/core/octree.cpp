@@ -13,14 +13,10 @@ namespace octoray {
 using detail::kNoChildren;
 using detail::kRootArena;
 using detail::Node;
+using detail::child_index_at;
 
 namespace {
 constexpr NodeRef kRootRef{kRootArena, 0};
-
-int child_index_at(const Key& key, int depth) {
-  const int bit = kTreeDepth - 1 - depth;
-  return ((key.x >> bit) & 1) | (((key.y >> bit) & 1) << 1) | (((key.z >> bit) & 1) << 2);
-}
 }  // namespace
 
 Octree::Octree(double resolution_m, const LogOddsParams& params)

@@ -5,6 +5,7 @@
 #include <octoray/octree.hpp>
 
 #include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 namespace octoray::detail {
@@ -64,12 +65,39 @@ struct Arena {
   }
 };
 
+/// Index of the child of a depth-`depth` node that holds `key` (bit 0 x, bit 1 y, bit 2 z).
+inline int child_index_at(const Key& key, int depth) {
+  const int bit = kTreeDepth - 1 - depth;
+  return ((key.x >> bit) & 1) | (((key.y >> bit) & 1) << 1) | (((key.z >> bit) & 1) << 2);
+}
+
+/// OctoMap's changed_keys with its insert/erase rule, keyed by Morton code.
+struct ChangeTracker {
+  bool enabled = false;
+  std::unordered_map<uint64_t, bool> created_by_morton;
+
+  /// One leaf update: `created` for a leaf made by it, else it flipped occupancy.
+  void record(uint64_t morton, bool created) {
+    if (created) {
+      created_by_morton.try_emplace(morton, true);  // OctoMap's insert keeps an old entry
+      return;
+    }
+    const auto it = created_by_morton.find(morton);
+    if (it == created_by_morton.end()) {
+      created_by_morton.emplace(morton, false);
+    } else if (!it->second) {
+      created_by_morton.erase(it);  // flipped back
+    }
+  }
+};
+
 /// An Octree's nodes: the root, and one arena per subtree of the root.
 struct OctreeStorage {
   bool has_root = false;
   Node root;
   /// 0-7: the subtrees below each of the root's children; 8: the root's child block.
   Arena arenas[9];
+  ChangeTracker changes;
 
   /// Arena that holds the children of `ref`.
   static uint32_t child_arena(NodeRef ref) {

@@ -5,6 +5,7 @@
 // That ends in the same tree as OctoMap's per-update updateNode + prune (tests check it).
 #include "core/octree_update.hpp"
 
+#include "core/occupancy_update.hpp"
 #include "core/octree_storage.hpp"
 
 #include <tbb/parallel_for.h>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <vector>
 
 namespace octoray::detail {
 
@@ -24,18 +26,6 @@ struct Frame {
   bool is_new = false;  ///< created by this walk: gets children, is never expanded
   bool dirty = false;   ///< an update below was applied: prune or take the max on leaving
 };
-
-/// OctoMap's early exit: the node found is already at the bound the update moves to.
-bool at_bound(float log_odds, float delta, const LogOddsParams& p) {
-  return (delta >= 0 && log_odds >= p.clamp_max) || (delta <= 0 && log_odds <= p.clamp_min);
-}
-
-float add_clamped(float log_odds, float delta, const LogOddsParams& p) {
-  log_odds += delta;
-  if (log_odds < p.clamp_min) return p.clamp_min;
-  if (log_odds > p.clamp_max) return p.clamp_max;
-  return log_odds;
-}
 
 int child_index(uint64_t morton, int depth) {
   return static_cast<int>((morton >> (3 * (kTreeDepth - 1 - depth))) & 7);
@@ -50,8 +40,9 @@ void leave(OctreeStorage& impl, std::array<Frame, kTreeDepth + 1>& stack, int de
 }
 
 /// Applies the updates below one child of the root; returns whether anything changed.
+/// With `changes`, appends each leaf created or flipped (Morton << 1 | created).
 bool update_subtree(OctreeStorage& impl, const LogOddsParams& params, Frame top,
-                    std::span<const VoxelUpdate> updates) {
+                    std::span<const VoxelUpdate> updates, std::vector<uint64_t>* changes) {
   std::array<Frame, kTreeDepth + 1> stack{};
   stack[1] = top;
   int depth = 1;  // depth of the deepest frame on the stack
@@ -95,8 +86,11 @@ bool update_subtree(OctreeStorage& impl, const LogOddsParams& params, Frame top,
     if (applies) {
       Node& leaf = impl.node(stack[depth].ref);
       if (stack[depth].is_new || !at_bound(leaf.log_odds, delta, params)) {
+        const bool was_occupied = leaf.log_odds >= params.occupied;
         leaf.log_odds = add_clamped(leaf.log_odds, delta, params);
         stack[depth].dirty = true;
+        if (changes && (stack[depth].is_new || was_occupied != (leaf.log_odds >= params.occupied)))
+          changes->push_back((morton << 1) | (stack[depth].is_new ? 1u : 0u));
       }
     }
   }
@@ -148,12 +142,21 @@ void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bo
     begin = end;
   }
 
-  auto run = [&](std::size_t i) { parts[i].changed = update_subtree(impl, params, parts[i].top, parts[i].updates); };
+  // With change detection on, each part lists its leaves' changes (Morton << 1 | created).
+  std::vector<std::vector<uint64_t>> leaf_changes(impl.changes.enabled ? parts.size() : 0);
+  auto run = [&](std::size_t i) {
+    parts[i].changed = update_subtree(impl, params, parts[i].top, parts[i].updates,
+                                      leaf_changes.empty() ? nullptr : &leaf_changes[i]);
+  };
   if (parallel && parts.size() > 1) {
     tbb::parallel_for(std::size_t{0}, parts.size(), run);
   } else {
     for (std::size_t i = 0; i < parts.size(); ++i) run(i);
   }
+
+  // Each key is updated once per scan, so the order in which changes are recorded is free.
+  for (const auto& changes : leaf_changes)
+    for (uint64_t change : changes) impl.changes.record(change >> 1, change & 1);
 
   const bool changed = std::any_of(parts.begin(), parts.end(), [](const Part& p) { return p.changed; });
   if (changed && !impl.prune_node(root_ref)) impl.set_max_of_children(root_ref);

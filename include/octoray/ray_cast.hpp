@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Ray casting results and a reusable parallel caster (Octree::cast_ray is the single ray).
+#pragma once
+
+#include <octoray/key.hpp>
+
+#include <Eigen/Core>
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace octoray {
+
+class Octree;
+
+/// @brief A ray to cast: float coordinates, as octomap::point3d.
+struct Ray {
+  Eigen::Vector3f origin_m = Eigen::Vector3f::Zero();
+  Eigen::Vector3f direction = Eigen::Vector3f::UnitX();  ///< any length; normalized as OctoMap does
+};
+
+/// @brief What OcTree::castRay(origin, direction, end, ignore_unknown, max_range) answers.
+struct RayHit {
+  bool hit = false;      ///< castRay's return value: an occupied voxel was reached
+  bool has_end = false;  ///< castRay wrote `end`; false when the origin is outside the key
+                         ///< range or the direction is zero (or NaN)
+  Key end_key;           ///< the voxel `end` is the centre of (when has_end)
+  Eigen::Vector3f end_m = Eigen::Vector3f::Zero();  ///< `end`: float centre of end_key
+};
+
+/// @brief Casts batches of rays on its own TBB task arena of `threads` threads (0: all
+/// cores). Reuse one for many batches; one batch at a time per caster.
+class RayCaster {
+ public:
+  explicit RayCaster(int threads = 0);
+  ~RayCaster();
+  RayCaster(RayCaster&&) noexcept;
+  RayCaster& operator=(RayCaster&&) noexcept;
+
+  /// @brief hits[i] = tree.cast_ray(rays[i], ignore_unknown, max_range_m), for every i, in
+  /// input order. The tree must not be modified meanwhile.
+  void cast(const Octree& tree, std::span<const Ray> rays, bool ignore_unknown, double max_range_m,
+            std::vector<RayHit>& hits);
+  int threads() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace octoray
