@@ -110,6 +110,8 @@ RayHit Octree::cast_ray(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& 
 
   const bool max_range_set = max_range_m > 0.0;
   const double max_range_sq = max_range_m * max_range_m;
+  float centre[3];  // castRay's `end`: the float centre of the current voxel
+  for (int axis = 0; axis < 3; ++axis) centre[axis] = static_cast<float>(octoray::key_to_coord(current[axis], resolution_m_));
   while (true) {
     int dim;
     if (t_max[0] < t_max[1]) {
@@ -121,12 +123,13 @@ RayHit Octree::cast_ray(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& 
       return finish(current, false);  // the edge of the key range
     current[dim] = static_cast<uint16_t>(current[dim] + step[dim]);
     t_max[dim] += t_delta[dim];
+    centre[dim] = static_cast<float>(octoray::key_to_coord(current[dim], resolution_m_));
 
     if (max_range_set) {
       // float differences and squares summed in double, as castRay on point3d.
       double distance_sq = 0.0;
       for (int j = 0; j < 3; ++j) {
-        const float d = static_cast<float>(octoray::key_to_coord(current[j], resolution_m_)) - origin_m[j];
+        const float d = centre[j] - origin_m[j];
         distance_sq += d * d;
       }
       if (distance_sq > max_range_sq) return finish(current, false);
