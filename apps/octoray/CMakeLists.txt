@@ -10,6 +10,7 @@ target_compile_options(octoray_bench_runner PRIVATE -Wall -Wextra)
 
 add_executable(octoray_cli
   main.cpp
+  cli_checks.cpp
   run_command.cpp
   progress.cpp
   map_command.cpp
@@ -28,7 +29,9 @@ set_target_properties(octoray_cli PROPERTIES OUTPUT_NAME octoray)
 # The CLI is part of the project: it may use the library's private helpers (atomic writes,
 # stage timers) and its headers in src/.
 target_include_directories(octoray_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_bench_runner CLI11::CLI11 TBB::tbb)
+find_package(ZLIB REQUIRED)  # checkpoint checksums
+target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_bench_runner CLI11::CLI11 TBB::tbb ZLIB::ZLIB)
 target_compile_options(octoray_cli PRIVATE -Wall -Wextra)
+target_compile_definitions(octoray_cli PRIVATE OCTORAY_VERSION="${PROJECT_VERSION}")
 
 install(TARGETS octoray_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

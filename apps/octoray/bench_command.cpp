@@ -3,12 +3,14 @@
 // that differs from OctoMap's fails the run (exit 1), so no speed is shown for a wrong map.
 #include "bench_report.hpp"
 #include "bench_runner.hpp"
+#include "cli_checks.hpp"
 #include "commands.hpp"
+
+#include "io/atomic_file.hpp"
 
 #include <octoray/io.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 
 namespace octoray::cli {
@@ -58,8 +60,6 @@ void print_run(const BenchRow& run) {
 }
 
 int run_bench_command(const BenchArgs& args) {
-  for (double r : args.resolutions_m)
-    if (!(r > 0.0)) throw std::invalid_argument("--resolution must be positive");
   BenchPlan plan;
   plan.resolutions_m = args.resolutions_m;
   plan.max_range_m = args.max_range_m;
@@ -67,20 +67,12 @@ int run_bench_command(const BenchArgs& args) {
   plan.thread_counts = args.threads;
   plan.repeats = args.repeats;
 
-  // Opened before the runs so a bad path fails at once, not after minutes of measuring.
-  std::ofstream json;
-  if (!args.json.empty()) {
-    json.open(args.json);
-    if (!json) throw IoError(args.json.string() + ": cannot write");
-  }
+  // Checked before the runs so a bad path fails at once, not after minutes of measuring.
+  if (!args.json.empty()) check_output(args.json, {".json"}, args.inputs);
   const BenchWorkload workload = load_workload(args.inputs);
   const BenchResults results = run_bench(workload, plan, print_run);
   print_bench_table(std::cout, results);
-  if (json.is_open()) {
-    write_bench_json(json, results);
-    json.close();
-    if (!json) throw IoError(args.json.string() + ": write failed");
-  }
+  if (!args.json.empty()) detail::write_atomically(args.json, [&](std::ostream& out) { write_bench_json(out, results); });
   return bench_exit_code(results);
 }
 
@@ -92,20 +84,22 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       "bench", "Time OctoMap and octoray's backends on the same scans; exit 1 when a map differs from OctoMap's");
   bench->add_option("inputs", args->inputs, "Scan files: .graph, KITTI .bin, .ply, .xyz")->required();
   bench->add_option("--resolution", args->resolutions_m, "Voxel edges in metres, one run each")
+      ->check(positive_number())
       ->capture_default_str();
   bench->add_option("--max-range", args->max_range_m, "Cut rays at this range in metres; negative: unlimited")
+      ->check(finite_number())
       ->capture_default_str();
   bench->add_option("--backends", args->backends, "octoray backends, comma separated (default: all available)")
       ->delimiter(',')
       ->check(CLI::IsMember(backend_choices()));
   bench->add_option("--threads", args->threads, "Thread counts of the parallel backends; 0: all cores")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber)
+      ->check(at_least(0))
       ->capture_default_str();
   bench->add_option("--repeat", args->repeats, "Runs of each configuration; the table shows medians")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least(1))
       ->capture_default_str();
-  bench->add_option("--json", args->json, "Also write the results (with every sample) as JSON");
+  bench->add_option("--json", args->json, "Also write the results (with every sample) as JSON (.json)");
   bench->callback([args, &exit_code] { exit_code = run_command([&] { return run_bench_command(*args); }); });
 }
 

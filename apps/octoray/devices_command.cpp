@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `octoray devices`: the Vulkan devices, whether the vulkan backend can use each, and
 // what `--backend auto` picks here.
+#include "cli_checks.hpp"
 #include "commands.hpp"
 
 #include <octoray/backend.hpp>
@@ -26,7 +27,7 @@ void add_devices_command(CLI::App& app, int& exit_code) {
 
 void add_device_option(CLI::App& command, int& device_index) {
   command.add_option("--device", device_index, "Vulkan device for --backend vulkan/auto (see `octoray devices`)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
 }
 
 }  // namespace octoray::cli

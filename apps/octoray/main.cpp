@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include "cli_checks.hpp"
 #include "commands.hpp"
 
 #include <iostream>
@@ -6,6 +7,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"octoray: OctoMap-exact parallel occupancy mapping"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "octoray " OCTORAY_VERSION);
   int exit_code = octoray::cli::kExitOk;
   octoray::cli::add_map_command(app, exit_code);
   octoray::cli::add_info_command(app, exit_code);
@@ -14,6 +16,7 @@ int main(int argc, char** argv) {
   octoray::cli::add_mls_command(app, exit_code);
   octoray::cli::add_simulate_command(app, exit_code);
   octoray::cli::add_bench_command(app, exit_code);
+  octoray::cli::add_help_footers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `octoray mls query|render|export|from-octree`: look into and convert .mls maps.
+#include "cli_checks.hpp"
 #include "commands.hpp"
 
 #include <octoray/elevation.hpp>
@@ -39,12 +40,14 @@ int run_query(const MlsArgs& args) {
 }
 
 int run_render(const MlsArgs& args) {
+  check_output(args.output, {".png"}, {args.input});
   write_mls_png(read_mls(args.input), args.output, *parse_mls_layer(args.layer));
   std::cout << "wrote " << args.output.string() << "\n";
   return kExitOk;
 }
 
 int run_export(const MlsArgs& args) {
+  check_output(args.output, {".ply"}, {args.input});
   const MlsMap map = read_mls(args.input);
   write_mls_ply(map, args.output);
   std::cout << "wrote " << args.output.string() << " (" << map.patch_count() << " patches)\n";
@@ -52,6 +55,8 @@ int run_export(const MlsArgs& args) {
 }
 
 int run_from_octree(const MlsArgs& args) {
+  validate_as_options({{"gap_m", "--gap"}, {"robot_height_m", "--robot-height"}}, [&] { validate(args.config); });
+  check_output(args.output, {".mls"}, {args.input});
   // A .bt stores no values: its leaves take the clamp bounds, which are either side of the
   // occupancy threshold whatever the parameters, so the defaults serve.
   const Octree tree = read_tree(args.input, to_log_odds(MapConfig{}));
@@ -73,13 +78,13 @@ void add_mls_command(CLI::App& app, int& exit_code) {
   };
 
   CLI::App* query = mls->add_subcommand("query", "Print the patches of the cell at X Y: mean, variance, depth, class");
-  query->add_option("file", args->input, "Map (.mls)")->required()->check(CLI::ExistingFile);
-  query->add_option("x", args->x_m, "X in metres")->required();
-  query->add_option("y", args->y_m, "Y in metres")->required();
+  query->add_option("file", args->input, "Map (.mls)")->required();
+  query->add_option("x", args->x_m, "X in metres")->required()->check(finite_number());
+  query->add_option("y", args->y_m, "Y in metres")->required()->check(finite_number());
   query->callback(run(run_query));
 
   CLI::App* render = mls->add_subcommand("render", "Render a layer as PNG, one pixel a cell, north up");
-  render->add_option("file", args->input, "Map (.mls)")->required()->check(CLI::ExistingFile);
+  render->add_option("file", args->input, "Map (.mls)")->required();
   render->add_option("-o,--output", args->output, "Output .png")->required();
   render->add_option("--layer", args->layer, "top: highest surface; bottom: lowest; class: traversability")
       ->check(CLI::IsMember({"top", "bottom", "class"}))
@@ -87,16 +92,18 @@ void add_mls_command(CLI::App& app, int& exit_code) {
   render->callback(run(run_render));
 
   CLI::App* exporter = mls->add_subcommand("export", "Export the patches as PLY boxes coloured by class");
-  exporter->add_option("file", args->input, "Map (.mls)")->required()->check(CLI::ExistingFile);
+  exporter->add_option("file", args->input, "Map (.mls)")->required();
   exporter->add_option("-o,--output", args->output, "Output .ply")->required();
   exporter->callback(run(run_export));
 
   CLI::App* from_octree = mls->add_subcommand("from-octree", "Build an MLS map from the occupied voxels of an .ot/.bt");
-  from_octree->add_option("input", args->input, "Octree (.ot or .bt)")->required()->check(CLI::ExistingFile);
+  from_octree->add_option("input", args->input, "Octree (.ot or .bt)")->required();
   from_octree->add_option("-o,--output", args->output, "Output .mls")->required();
   from_octree->add_option("--gap", args->config.gap_m, "Free height that separates two surfaces, metres")
+      ->check(positive_number())
       ->capture_default_str();
   from_octree->add_option("--robot-height", args->config.robot_height_m, "Robot height in metres")
+      ->check(positive_number())
       ->capture_default_str();
   from_octree->callback(run(run_from_octree));
 }

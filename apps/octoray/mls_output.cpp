@@ -1,39 +1,37 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "mls_output.hpp"
 
+#include "cli_checks.hpp"
+
 #include "core/clock.hpp"
 
 #include <octoray/io.hpp>
 #include <octoray/mls_io.hpp>
 
-#include <cerrno>
-#include <cstring>
 #include <ostream>
-#include <unistd.h>
 
 namespace octoray::cli {
 
 void add_mls_output_options(CLI::App& command, MlsOutputOptions& options) {
   command.add_option("--mls", options.path, "Also build a multi-level surface map and write it here (.mls)");
   command.add_option("--mls-resolution", options.resolution_m, "MLS cell edge in metres")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   command.add_option("--robot-height", options.robot_height_m, "Robot height for the MLS map's gap cells, metres")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
 }
 
 MlsOutput::MlsOutput(const MlsOutputOptions& options, double max_range_m, int threads)
     : path_(options.path), arena_(threads > 0 ? threads : tbb::task_arena::automatic) {
   if (path_.empty()) return;
-  if (path_.extension() != ".mls") throw IoError(path_.string() + ": an MLS map is written as .mls");
-  const std::filesystem::path folder = path_.parent_path().empty() ? "." : path_.parent_path();
-  if (::access(folder.c_str(), W_OK) != 0)
-    throw IoError(path_.string() + ": cannot write: folder '" + folder.string() + "': " + std::strerror(errno));
   MlsConfig config;
   config.resolution_m = options.resolution_m;
   config.robot_height_m = options.robot_height_m;
   config.max_range_m = max_range_m;
+  validate_as_options({{"resolution_m", "--mls-resolution"}, {"robot_height_m", "--robot-height"},
+                       {"max_range_m", "--max-range"}},
+                      [&] { validate(config); });
   map_.emplace(config);
 }
 

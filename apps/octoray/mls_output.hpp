@@ -26,8 +26,8 @@ void add_mls_output_options(CLI::App& command, MlsOutputOptions& options);
 
 class MlsOutput {
  public:
-  /// Throws before any mapping work when the output cannot be written at the end.
-  /// `threads`: as --threads, the map's own task arena; 0: all cores.
+  /// Throws before any mapping work when a parameter is bad (the map command checks the
+  /// output path). `threads`: as --threads, the map's own task arena; 0: all cores.
   MlsOutput(const MlsOutputOptions& options, double max_range_m, int threads);
   void insert(const Scan& scan);
   /// Writes the map and one summary line to `out`; nothing when --mls was not given.

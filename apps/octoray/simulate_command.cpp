@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `octoray simulate`: a spinning LiDAR driven through an existing map, written as an
 // OctoMap .graph (points in the sensor frame, node pose = sensor pose) that graph2tree reads.
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "progress.hpp"
 
@@ -28,15 +29,22 @@ struct SimulateArgs {
   uint64_t seed = 1;
 };
 
+const OptionNames kSimulateOptions{
+    {"beams", "--beams"},          {"azimuths", "--azimuths"},   {"fov_min_deg", "--fov-deg LO HI"},
+    {"fov_max_deg", "--fov-deg LO HI"}, {"max_range_m", "--max-range"}, {"range_noise_m", "--noise-m"},
+    {"scans", "--scans"},          {"sensor_height_m", "--height-m"}};
+
 std::string position_text(const Eigen::Vector3d& p) {
   std::ostringstream text;
   text << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
   return text.str();
 }
 
-std::vector<SensorPose> trajectory_for(const SimulateArgs& args, const LidarSimulator& simulator) {
+/// The poses of --trajectory (read before the world, so a bad file costs no work), or the
+/// automatic path when `poses` is empty.
+std::vector<SensorPose> trajectory_for(const SimulateArgs& args, const LidarSimulator& simulator,
+                                       std::vector<SensorPose> poses) {
   if (args.trajectory.empty()) return simulator.plan_trajectory(args.path);
-  std::vector<SensorPose> poses = read_trajectory(args.trajectory);
   // A pose inside a wall or outside the mapped building would give a meaningless log.
   for (std::size_t i = 0; i < poses.size(); ++i)
     if (!simulator.is_free(poses[i].position_m, 0.0))
@@ -47,17 +55,25 @@ std::vector<SensorPose> trajectory_for(const SimulateArgs& args, const LidarSimu
 
 int run_simulate(SimulateArgs args) {
   const auto start = std::chrono::steady_clock::now();
-  if (args.output.extension() != ".graph")
-    throw IoError(args.output.string() + ": the output must be an OctoMap .graph file");
   if (args.fov_deg.size() == 2) {
     args.lidar.fov_min_deg = args.fov_deg[0];
     args.lidar.fov_max_deg = args.fov_deg[1];
   }
   args.lidar.misses = args.misses == "drop" ? MissPolicy::drop : MissPolicy::beyond_max_range;
+  // Every parameter and path is checked before the world is read.
+  validate_as_options(kSimulateOptions, [&] {
+    validate(args.lidar);
+    if (args.trajectory.empty()) validate(args.path);
+  });
+  std::vector<std::filesystem::path> inputs{args.world};
+  if (!args.trajectory.empty()) inputs.push_back(args.trajectory);
+  check_output(args.output, {".graph"}, inputs);
 
+  std::vector<SensorPose> given;
+  if (!args.trajectory.empty()) given = read_trajectory(args.trajectory);
   const Octree world = read_tree(args.world, to_log_odds(MapConfig{}));
   LidarSimulator simulator(world, args.lidar, args.seed);
-  const std::vector<SensorPose> trajectory = trajectory_for(args, simulator);
+  const std::vector<SensorPose> trajectory = trajectory_for(args, simulator, std::move(given));
 
   std::size_t points = 0, misses = 0, beams = 0, done = 0;
   ProgressBar progress;
@@ -88,22 +104,27 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   sim->add_option("--world", args->world, "World map (.bt or .ot) to cast beams against")->required();
   sim->add_option("-o,--output", args->output, "Output scan graph (.graph)")->required();
   auto* scans = sim->add_option("--scans", args->path.scans, "Scans along the automatic trajectory")
-                    ->check(CLI::PositiveNumber)
+                    ->check(at_least(1))
                     ->capture_default_str();
-  sim->add_option("--beams", args->lidar.beams, "Vertical channels")->check(CLI::PositiveNumber)->capture_default_str();
+  sim->add_option("--beams", args->lidar.beams, "Vertical channels")->check(at_least(1))->capture_default_str();
   sim->add_option("--azimuths", args->lidar.azimuths, "Beams per channel and turn")
-      ->check(CLI::PositiveNumber)
+      ->check(at_least(1))
       ->capture_default_str();
   sim->add_option("--fov-deg", args->fov_deg, "Vertical field of view LO HI in degrees (default -22.5 22.5)")
-      ->expected(2);
-  sim->add_option("--max-range", args->lidar.max_range_m, "Range limit in metres")->capture_default_str();
+      ->expected(2)
+      ->check(finite_number());
+  sim->add_option("--max-range", args->lidar.max_range_m, "Range limit in metres")
+      ->check(positive_number())
+      ->capture_default_str();
   sim->add_option("--noise-m", args->lidar.range_noise_m, "Gaussian range noise (standard deviation) in metres")
+      ->check(at_least(0))
       ->capture_default_str();
   sim->add_option("--misses", args->misses, "Beams without a hit: dropped, or a point just past max range")
       ->check(CLI::IsMember({"drop", "max-range"}))
       ->capture_default_str();
   sim->add_option("--seed", args->seed, "Seed of the noise")->capture_default_str();
   sim->add_option("--height-m", args->path.sensor_height_m, "Sensor height above the world's lowest face")
+      ->check(finite_number())
       ->capture_default_str();
   sim->add_option("--trajectory", args->trajectory, "Poses 'x y z roll pitch yaw' a line, instead of the automatic path")
       ->excludes(scans);

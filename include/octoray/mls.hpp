@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <octoray/config.hpp>
 #include <octoray/scan.hpp>
 
 #include <cstddef>
@@ -56,6 +57,11 @@ struct MlsConfig {
   SensorModel sensor;
   friend bool operator==(const MlsConfig&, const MlsConfig&) = default;
 };
+
+/// @brief Checks resolution_m, gap_m, gate_sigmas, robot_height_m > 0; vertical_m and the
+/// sensor model's sigmas >= 0; max_range_m finite (negative: unlimited); all finite.
+/// @throws InvalidConfig naming the field (as "gap_m").
+void validate(const MlsConfig& config);
 
 /// @brief One height measurement: a point in the world frame and its height variance.
 struct Measurement {

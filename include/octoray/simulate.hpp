@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <octoray/config.hpp>
 #include <octoray/octree.hpp>
 
 #include <Eigen/Core>
@@ -34,6 +35,16 @@ struct LidarModel {
   MissPolicy misses = MissPolicy::drop;
 };
 
+/// @brief Beams of one scan at most (beams x azimuths): 16.7 million, 400 MB of directions.
+inline constexpr std::uint64_t kMaxBeamsPerScan = std::uint64_t{1} << 24;
+/// @brief Scans of the automatic trajectory at most.
+inline constexpr int kMaxTrajectoryScans = 1000000;
+
+/// @brief Checks beams, azimuths >= 1 with beams x azimuths <= kMaxBeamsPerScan,
+/// -90 <= fov_min_deg <= fov_max_deg <= 90, max_range_m > 0, range_noise_m >= 0, all finite.
+/// @throws InvalidConfig naming the field.
+void validate(const LidarModel& model);
+
 /// @brief A sensor pose T_world_sensor as octomath::Pose6D holds it (x y z roll pitch yaw).
 struct SensorPose {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
@@ -48,6 +59,10 @@ struct TrajectoryOptions {
   double grid_step_m = 0.4;      ///< cell size of the 2D planning grid
   double clearance_m = 0.4;      ///< no occupied voxel within this box half-width of a pose
 };
+
+/// @brief Checks 1 <= scans <= kMaxTrajectoryScans, sensor_height_m finite, grid_step_m > 0,
+/// clearance_m >= 0. @throws InvalidConfig naming the field.
+void validate(const TrajectoryOptions& options);
 
 /// @brief One simulated scan: points in the sensor frame, as a ScanNode stores them.
 struct SimulatedScan {
@@ -64,6 +79,7 @@ struct SimulatedScan {
 /// (Box-Muller) distributions rather than the standard library's.
 class LidarSimulator {
  public:
+  /// @throws InvalidConfig for a bad model (see validate).
   LidarSimulator(const Octree& world, const LidarModel& model, uint64_t seed);
   ~LidarSimulator();
   LidarSimulator(const LidarSimulator&) = delete;
@@ -75,8 +91,8 @@ class LidarSimulator {
   /// `clearance_m` (a box half-width).
   bool is_free(const Eigen::Vector3d& position_m, double clearance_m) const;
 
-  /// @brief The automatic trajectory; throws std::runtime_error when the world has no free
-  /// space at the sensor height.
+  /// @brief The automatic trajectory; throws InvalidConfig for bad options and
+  /// std::runtime_error when the world has no free space at the sensor height.
   std::vector<SensorPose> plan_trajectory(const TrajectoryOptions& options) const;
 
   /// @brief Simulates the next scan of the log (each call draws the next noise values).

@@ -1,23 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <octoray/config.hpp>
 
+#include "core/value_checks.hpp"
+
 #include <cmath>
-#include <sstream>
 
 namespace octoray {
 
 namespace {
 
-std::string number(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
-void check_finite(const char* field, double value) {
-  if (!std::isfinite(value))
-    throw InvalidConfig(field, std::string(field) + " must be a finite number (got " + number(value) + ")");
-}
+using detail::check_finite;
+using detail::number_text;
 
 /// graph2tree's rule for a pair of probabilities: 0 <= low < high <= 1.
 void check_probability_pair(const char* low_field, double low, const char* high_field, double high) {
@@ -25,22 +18,17 @@ void check_probability_pair(const char* low_field, double low, const char* high_
   check_finite(high_field, high);
   if (!(low < high && low >= 0.0 && high <= 1.0))
     throw InvalidConfig(low_field, std::string(low_field) + ", " + high_field + ": need 0 <= " + low_field + " < " +
-                                       high_field + " <= 1 (got " + number(low) + " " + number(high) + ")");
+                                       high_field + " <= 1 (got " + number_text(low) + " " + number_text(high) + ")");
 }
 
 }  // namespace
 
 void validate(const MapConfig& config) {
-  check_finite("resolution_m", config.resolution_m);
-  if (!(config.resolution_m > 0.0))
-    throw InvalidConfig("resolution_m", "resolution_m must be positive (got " + number(config.resolution_m) + ")");
+  detail::check_positive("resolution_m", config.resolution_m);
   check_finite("max_range_m", config.max_range_m);
   check_probability_pair("clamp_min", config.clamp_min, "clamp_max", config.clamp_max);
   check_probability_pair("prob_miss", config.prob_miss, "prob_hit", config.prob_hit);
-  check_finite("occupancy_threshold", config.occupancy_threshold);
-  if (!(config.occupancy_threshold >= 0.0 && config.occupancy_threshold <= 1.0))
-    throw InvalidConfig("occupancy_threshold", "occupancy_threshold must lie in [0, 1] (got " +
-                                                   number(config.occupancy_threshold) + ")");
+  detail::check_within("occupancy_threshold", config.occupancy_threshold, 0.0, 1.0);
 }
 
 float logodds(double probability) {

@@ -1,21 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/binary_file.hpp"
 
+#include "io/input_file.hpp"
+
 #include <octoray/io.hpp>
 
 #include <cerrno>
 #include <cstring>
-#include <system_error>
 
 namespace octoray::detail {
 
-BinaryFile::BinaryFile(const std::filesystem::path& path) : name_(path.string()) {
-  in_.open(path, std::ios::binary);
-  if (!in_) throw IoError(name_ + ": cannot open: " + std::strerror(errno));
-  std::error_code error;
-  size_ = std::filesystem::file_size(path, error);
-  if (error) throw IoError(name_ + ": cannot tell its size: " + error.message());
-}
+BinaryFile::BinaryFile(const std::filesystem::path& path)
+    : name_(path.string()), in_(open_input_file(path)), size_(check_input_file(path)) {}
 
 void BinaryFile::read(void* out, std::uint64_t bytes, const std::string& what) {
   if (bytes > remaining())

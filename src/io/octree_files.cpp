@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // OctoMap's .ot and .bt files, byte for byte as OcTree::write and OcTree::writeBinary.
 #include "io/atomic_file.hpp"
+#include "io/input_file.hpp"
+#include "io/text_numbers.hpp"
 
 #include <octoray/io.hpp>
 
@@ -85,11 +87,26 @@ struct Header {
   bool has_size = false, has_res = false;
 };
 
+// OctoMap's header lines are a keyword and a number; anything longer is not a header.
+constexpr std::size_t kMaxHeaderLineChars = 4096;
+constexpr std::size_t kMaxFirstLineChars = 80;
+
+std::string line_place(const std::string& name, int line_number) { return name + ":" + std::to_string(line_number) + ": "; }
+
+/// A node count as OctoMap writes it: decimal digits only ("-1" is not 2^64 - 1).
+bool parse_size(std::istream& fields, std::size_t& size) {
+  std::string token, rest;
+  if (!(fields >> token) || (fields >> rest)) return false;
+  if (token.find_first_not_of("0123456789") != std::string::npos) return false;
+  std::istringstream digits(token);
+  return static_cast<bool>(digits >> size);
+}
+
 Header read_header(std::istream& in, const std::string& name) {
   Header header;
   std::string line;
   int line_number = 1;
-  while (std::getline(in, line)) {
+  while (detail::read_bounded_line(in, line, kMaxHeaderLineChars, line_place(name, line_number + 1))) {
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
@@ -108,10 +125,10 @@ Header read_header(std::istream& in, const std::string& name) {
     }
     bool ok = true;
     if (token == "id") ok = static_cast<bool>(fields >> header.id);
-    else if (token == "size") ok = header.has_size = static_cast<bool>(fields >> header.size);
+    else if (token == "size") ok = header.has_size = parse_size(fields, header.size);
     else if (token == "res") ok = header.has_res = static_cast<bool>(fields >> header.resolution_m);
-    else throw IoError(name + ":" + std::to_string(line_number) + ": unknown header line '" + line + "'");
-    if (!ok) throw IoError(name + ":" + std::to_string(line_number) + ": bad value in '" + line + "'");
+    else throw IoError(line_place(name, line_number) + "unknown header line " + detail::quote_token(line));
+    if (!ok) throw IoError(line_place(name, line_number) + "bad value in " + detail::quote_token(line));
   }
   throw IoError(name + ": header ends before its 'data' line");
 }
@@ -169,18 +186,19 @@ Octree from_nodes(double resolution_m, const LogOddsParams& params, const std::v
   return Octree::from_preorder(resolution_m, params, [&] { return nodes.at(next++); });
 }
 
-}  // namespace
-
-Octree read_tree(const std::filesystem::path& path, const LogOddsParams& params) {
+Octree read_tree_file(const std::filesystem::path& path, const LogOddsParams& params) {
   const std::string name = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(name + ": cannot open");
+  std::ifstream in = detail::open_input_file(path);
+  // The first line is one of two known texts: read no more than it could be.
   std::string first_line;
-  std::getline(in, first_line);
+  for (int c; first_line.size() < kMaxFirstLineChars && (c = in.get()) != '\n' && c != std::char_traits<char>::eof();)
+    first_line.push_back(static_cast<char>(c));
   if (!first_line.empty() && first_line.back() == '\r') first_line.pop_back();
   const bool binary = first_line.rfind(kBtFirstLine, 0) == 0;
   if (!binary && first_line.rfind(kOtFirstLine, 0) != 0)
-    throw IoError(name + ":1: not an OctoMap file (first line '" + first_line.substr(0, 60) + "')");
+    throw IoError(name + ":1: not an OctoMap file (" +
+                  (first_line.empty() ? std::string("empty first line") : "first line " + detail::quote_token(first_line)) +
+                  ")");
   const Header header = read_header(in, name);
   ByteReader reader(in, name);
   // An empty tree is written as a header alone.
@@ -219,6 +237,12 @@ Octree read_tree(const std::filesystem::path& path, const LogOddsParams& params)
   tree.set_log_odds(*tree.root(), params.clamp_max);
   expect_end(reader, tree, header.size);
   return tree;
+}
+
+}  // namespace
+
+Octree read_tree(const std::filesystem::path& path, const LogOddsParams& params) {
+  return detail::naming_out_of_memory(path, [&] { return read_tree_file(path, params); });
 }
 
 }  // namespace octoray

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/ply_header.hpp"
 
+#include "io/input_file.hpp"
 #include "io/text_numbers.hpp"
 
 #include <octoray/io.hpp>
@@ -12,6 +13,9 @@
 namespace octoray::detail {
 
 namespace {
+
+// Header lines are keywords, names and counts; a comment of a few kB is the longest seen.
+constexpr std::size_t kMaxHeaderLineChars = 1 << 16;
 
 std::optional<PlyType> parse_type(std::string_view word) {
   // Both the original PLY names and the sized ones that newer writers emit.
@@ -47,7 +51,8 @@ PlyHeader read_ply_header(std::istream& in, const std::string& name) {
   bool has_format = false;
   std::string line;
   std::vector<std::string_view> fields;
-  for (std::size_t line_number = 1; std::getline(in, line); ++line_number) {
+  for (std::size_t line_number = 1; read_bounded_line(in, line, kMaxHeaderLineChars, text_place(name, line_number));
+       ++line_number) {
     header.line_count = line_number;
     const std::string place = text_place(name, line_number);
     split_fields(line, fields);

@@ -3,6 +3,7 @@
 // the vertex's other properties are skipped by their declared type. Points at exactly
 // (0, 0, 0) are beams without a return (as in small_gicp's data) and are dropped.
 #include "io/binary_file.hpp"
+#include "io/input_file.hpp"
 #include "io/ply_header.hpp"
 #include "io/pose_files.hpp"
 #include "io/scan_memory.hpp"
@@ -63,8 +64,7 @@ bool is_no_return(const Eigen::Vector3f& p) { return p.x() == 0.0f && p.y() == 0
 class PlySource final : public SingleScanSource {
  public:
   PlySource(const std::filesystem::path& path, const ScanSourceOptions& options)
-      : path_(path), name_(path.string()), in_(path, std::ios::binary) {
-    if (!in_) throw IoError(name_ + ": cannot open: " + std::strerror(errno));
+      : path_(path), name_(path.string()), in_(open_input_file(path)) {
     header_ = read_ply_header(in_, name_);
     layout_ = find_vertex_layout(header_, name_);
     data_offset_ = static_cast<std::uint64_t>(in_.tellg());

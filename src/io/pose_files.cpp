@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/pose_files.hpp"
 
+#include "io/input_file.hpp"
 #include "io/text_numbers.hpp"
 
 #include <octoray/io.hpp>
 
-#include <cerrno>
-#include <cstring>
+#include <cmath>
 #include <fstream>
 #include <vector>
 
@@ -14,10 +14,12 @@ namespace octoray::detail {
 
 namespace {
 
-std::ifstream open_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path.string() + ": cannot open: " + std::strerror(errno));
-  return in;
+/// A pose number: finite, unlike a point (a NaN in a pose would silently empty the map).
+float pose_number(std::string_view field, const std::string& place) {
+  const auto value = parse_float(field);
+  if (!value) throw IoError(place + "bad number " + quote_token(field));
+  if (!std::isfinite(*value)) throw IoError(place + quote_token(field) + ": a pose number must be finite");
+  return *value;
 }
 
 /// Fills `pose` from 12 row-major numbers of [R|t].
@@ -35,7 +37,7 @@ PoseF pose_from_rows(const float* numbers) {
 PoseF read_kitti_pose(const std::filesystem::path& poses_path, std::size_t line_index,
                       const std::string& scan_name) {
   const std::string name = poses_path.string();
-  std::ifstream in = open_text(poses_path);
+  std::ifstream in = open_input_file(poses_path);
   std::string line;
   std::size_t lines_read = 0;
   while (lines_read <= line_index && std::getline(in, line)) ++lines_read;
@@ -50,17 +52,13 @@ PoseF read_kitti_pose(const std::filesystem::path& poses_path, std::size_t line_
     throw IoError(place + "expected 12 numbers (3x4 [R|t]) for " + scan_name + ", found " +
                   std::to_string(fields.size()));
   float numbers[12];
-  for (int i = 0; i < 12; ++i) {
-    const auto value = parse_float(fields[i]);
-    if (!value) throw IoError(place + "bad number " + quote_token(fields[i]));
-    numbers[i] = *value;
-  }
+  for (int i = 0; i < 12; ++i) numbers[i] = pose_number(fields[i], place);
   return pose_from_rows(numbers);
 }
 
 PoseF read_pose_matrix(const std::filesystem::path& path) {
   const std::string name = path.string();
-  std::ifstream in = open_text(path);
+  std::ifstream in = open_input_file(path);
   std::vector<float> numbers;
   std::vector<std::size_t> number_lines;
   std::vector<std::string_view> fields;
@@ -68,10 +66,9 @@ PoseF read_pose_matrix(const std::filesystem::path& path) {
   for (std::size_t line_number = 1; std::getline(in, line); ++line_number) {
     split_fields(std::string_view(line).substr(0, line.find('#')), fields);
     for (const std::string_view field : fields) {
-      const auto value = parse_float(field);
-      if (!value) throw IoError(text_place(name, line_number) + "bad number " + quote_token(field));
+      const float value = pose_number(field, text_place(name, line_number));
       if (numbers.size() == 16) throw IoError(text_place(name, line_number) + "more than 16 numbers (a 4x4 matrix)");
-      numbers.push_back(*value);
+      numbers.push_back(value);
       number_lines.push_back(line_number);
     }
   }

@@ -41,12 +41,25 @@ std::string text_place(const std::string& name, std::size_t line_number) {
   return name + ":" + std::to_string(line_number) + ": ";
 }
 
+std::string escape_bytes(std::string_view bytes) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string text;
+  for (const char c : bytes) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7f && byte != '\\') {
+      text += c;
+    } else {
+      text += "\\x";
+      text += kHex[byte >> 4];
+      text += kHex[byte & 15];
+    }
+  }
+  return text;
+}
+
 std::string quote_token(std::string_view token) {
   constexpr std::size_t kMaxChars = 40;
-  std::string text(token.substr(0, kMaxChars));
-  for (char& c : text)
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-  return "'" + text + (token.size() > kMaxChars ? "...'" : "'");
+  return "'" + escape_bytes(token.substr(0, kMaxChars)) + (token.size() > kMaxChars ? "...'" : "'");
 }
 
 }  // namespace octoray::detail

@@ -20,7 +20,11 @@ void split_fields(std::string_view line, std::vector<std::string_view>& fields);
 /// "name:line: message", the one-line place of an error in a text file.
 std::string text_place(const std::string& name, std::size_t line_number);
 
-/// Quotes a bad token for an error message, shortened so the message stays one short line.
+/// `bytes` with every byte outside printable ASCII (and the backslash) written as \xNN, so
+/// a binary file's bytes never reach a terminal raw.
+std::string escape_bytes(std::string_view bytes);
+
+/// Quotes a bad token for an error message, escaped and shortened so the message stays one short line.
 std::string quote_token(std::string_view token);
 
 }  // namespace octoray::detail

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // One "x y z" text cloud: one point a line, further columns ignored, blank lines and
 // '#' comments skipped. The file holds no sensor pose: ScanSourceOptions gives it.
+#include "io/input_file.hpp"
 #include "io/pose_files.hpp"
 #include "io/scan_memory.hpp"
 #include "io/scan_readers.hpp"
@@ -17,8 +18,7 @@ namespace {
 class XyzSource final : public SingleScanSource {
  public:
   XyzSource(const std::filesystem::path& path, const ScanSourceOptions& options)
-      : name_(path.string()), in_(path) {
-    if (!in_) throw IoError(name_ + ": cannot open: " + std::strerror(errno));
+      : name_(path.string()), in_(open_input_file(path)) {
     pose_ = OptionalPose(options.pose_file, options.origin);
   }
 

@@ -5,6 +5,7 @@ target_sources(octoray PRIVATE
   cell_groups.cpp
   elevation_map.cpp
   measurements.cpp
+  mls_config.cpp
   mls_file.cpp
   mls_from_octree.cpp
   mls_map.cpp

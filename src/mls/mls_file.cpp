@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/atomic_file.hpp"
+#include "io/input_file.hpp"
 
 #include <octoray/mls_io.hpp>
 
@@ -7,6 +8,7 @@
 
 #include <array>
 #include <bit>
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -70,13 +72,18 @@ class Cursor {
 };
 
 MlsConfig read_config(Cursor& in) {
+  const std::size_t offset = in.offset();
   MlsConfig c;
   for (double* field : {&c.resolution_m, &c.gap_m, &c.vertical_m, &c.gate_sigmas, &c.max_range_m,
                         &c.robot_height_m, &c.sensor.sigma_at_zero_m, &c.sensor.sigma_per_range2}) {
     *field = in.get<double>("the parameters");
     if (!std::isfinite(*field)) in.fail("parameter is not finite");
   }
-  if (!(c.resolution_m > 0.0)) in.fail("resolution must be positive");
+  try {
+    validate(c);
+  } catch (const InvalidConfig& error) {
+    in.fail_at(offset, std::string("bad parameter: ") + error.what());
+  }
   return c;
 }
 
@@ -101,11 +108,12 @@ void write_mls(const MlsMap& map, const std::filesystem::path& path) {
   detail::write_atomically(path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
-MlsMap read_mls(const std::filesystem::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw IoError(path.string() + ": cannot open");
+namespace {
+
+MlsMap read_mls_file(const std::filesystem::path& path) {
+  std::ifstream file = detail::open_input_file(path);
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  if (file.bad()) throw IoError(path.string() + ": read failed");
+  if (file.bad()) throw IoError(path.string() + ": read failed: " + std::strerror(errno));
   const std::size_t crc_offset = bytes.size() >= sizeof(uint32_t) ? bytes.size() - sizeof(uint32_t) : 0;
   Cursor in(path.string(), bytes, crc_offset);
   if (bytes.size() < kMagic.size() || std::memcmp(bytes.data(), kMagic.data(), kMagic.size()) != 0)
@@ -145,6 +153,12 @@ MlsMap read_mls(const std::filesystem::path& path) {
   if (stored != crc_of(bytes.data(), crc_offset))
     in.fail_at(crc_offset, "checksum mismatch: the file is damaged");
   return map;
+}
+
+}  // namespace
+
+MlsMap read_mls(const std::filesystem::path& path) {
+  return detail::naming_out_of_memory(path, [&] { return read_mls_file(path); });
 }
 
 }  // namespace octoray

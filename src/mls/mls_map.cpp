@@ -20,7 +20,7 @@ struct MlsGrid {
 }  // namespace detail
 
 MlsMap::MlsMap(const MlsConfig& config) : config_(config), grid_(std::make_unique<detail::MlsGrid>()) {
-  if (!(config.resolution_m > 0.0)) throw std::invalid_argument("MLS resolution must be positive");
+  validate(config);
 }
 MlsMap::MlsMap(const MlsMap& other) : config_(other.config_), grid_(std::make_unique<detail::MlsGrid>()) {
   for (const auto& [key, tile] : other.grid_->tiles) grid_->tiles.get_or_create(key) = *tile;

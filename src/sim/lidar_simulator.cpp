@@ -45,19 +45,11 @@ std::vector<Eigen::Vector3d> beam_directions(const LidarModel& model) {
   return directions;
 }
 
-void check_model(const LidarModel& model) {
-  if (model.beams < 1 || model.azimuths < 1) throw std::invalid_argument("--beams and --azimuths must be at least 1");
-  if (!(model.fov_min_deg <= model.fov_max_deg && model.fov_min_deg >= -90.0 && model.fov_max_deg <= 90.0))
-    throw std::invalid_argument("--fov-deg LO HI needs -90 <= LO <= HI <= 90");
-  if (!(model.max_range_m > 0.0)) throw std::invalid_argument("--max-range must be positive");
-  if (!(model.range_noise_m >= 0.0)) throw std::invalid_argument("--noise-m must not be negative");
-}
-
 }  // namespace
 
 LidarSimulator::LidarSimulator(const Octree& world, const LidarModel& model, uint64_t seed)
     : model_(model), impl_(std::make_unique<Impl>()) {
-  check_model(model);
+  validate(model);
   impl_->world = world.to_octomap();
   impl_->world_bounds = world.metric_bounds();
   impl_->rng.seed(seed);
@@ -79,6 +71,7 @@ bool LidarSimulator::is_free(const Eigen::Vector3d& position_m, double clearance
 }
 
 std::vector<SensorPose> LidarSimulator::plan_trajectory(const TrajectoryOptions& options) const {
+  validate(options);
   if (!impl_->world_bounds) throw std::runtime_error("the world map is empty");
   return detail::plan_free_path(
       [&](const Eigen::Vector3d& p) { return is_free(p, options.clearance_m); }, *impl_->world_bounds, options);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "sim/trajectory.hpp"
 
+#include "io/input_file.hpp"
 #include "io/text_numbers.hpp"
 
 #include <octoray/io.hpp>
@@ -73,9 +74,6 @@ int farthest(const std::vector<int>& distance) {
 
 std::vector<SensorPose> plan_free_path(const std::function<bool(const Eigen::Vector3d&)>& is_free,
                                        const Bounds& bounds, const TrajectoryOptions& options) {
-  if (options.scans < 1) throw std::invalid_argument("--scans must be at least 1");
-  if (!(options.grid_step_m > 0.0) || !(options.clearance_m >= 0.0))
-    throw std::invalid_argument("the planning grid step must be positive and the clearance not negative");
   const double z = bounds.min_m.z() + options.sensor_height_m;
   const double step = options.grid_step_m;
   Grid grid;
@@ -122,8 +120,7 @@ std::vector<SensorPose> plan_free_path(const std::function<bool(const Eigen::Vec
 namespace octoray {
 
 std::vector<SensorPose> read_trajectory(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path.string() + ": cannot open trajectory");
+  std::ifstream in = detail::open_input_file(path);
   std::vector<SensorPose> poses;
   std::vector<std::string_view> fields;
   std::string line;
@@ -133,12 +130,12 @@ std::vector<SensorPose> read_trajectory(const std::filesystem::path& path) {
     if (fields.empty()) continue;
     const std::string place = detail::text_place(path.string(), line_number);
     if (fields.size() != 6)
-      throw IoError(place + ": expected 6 numbers 'x y z roll pitch yaw', got " + std::to_string(fields.size()));
+      throw IoError(place + "expected 6 numbers 'x y z roll pitch yaw', got " + std::to_string(fields.size()));
     double values[6];
     for (int i = 0; i < 6; ++i) {
       const auto value = detail::parse_double(fields[i]);
       if (!value || !std::isfinite(*value))
-        throw IoError(place + ": " + detail::quote_token(fields[i]) + " is not a finite number");
+        throw IoError(place + detail::quote_token(fields[i]) + " is not a finite number");
       values[i] = *value;
     }
     poses.push_back(SensorPose{Eigen::Vector3d(values[0], values[1], values[2]), values[3], values[4], values[5]});
