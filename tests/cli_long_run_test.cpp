@@ -11,13 +11,9 @@
 
 #include <chrono>
 #include <csignal>
-#include <fcntl.h>
 #include <fstream>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <thread>
-
-extern char** environ;
 
 namespace octoray::test {
 namespace {
@@ -32,23 +28,6 @@ std::vector<std::string> long_run_args(const std::string& output) {
 std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
   return args;
-}
-
-/// Starts the CLI without waiting for it (its output is discarded).
-pid_t spawn_octoray(const std::vector<std::string>& args) {
-  std::vector<std::string> words{octoray_cli_path()};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& word : words) argv.push_back(word.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
 }
 
 /// Scans the checkpoint sidecar says are done (0 while there is none).
@@ -91,8 +70,10 @@ TEST(CliLongRunTest, KillNineKeepsTheLastCheckpointAndResumeGivesTheSameBytes) {
   // The sidecar names a complete tree, whatever the kill interrupted.
   const int scans = checkpoint_scans(output + ".checkpoint");
   EXPECT_GE(scans, 4);
-  const std::string tree = output + ".checkpoint-" + std::to_string(scans) + ".ot";
-  EXPECT_NO_THROW(read_tree(tree, to_log_odds(MapConfig{})));
+  const std::string slot_a = output + ".checkpoint-a.ot", slot_b = output + ".checkpoint-b.ot";
+  ASSERT_TRUE(std::filesystem::exists(slot_a) || std::filesystem::exists(slot_b));
+  for (const std::string& tree : {slot_a, slot_b})
+    if (std::filesystem::exists(tree)) EXPECT_NO_THROW(read_tree(tree, to_log_odds(MapConfig{}))) << tree;
   EXPECT_FALSE(std::filesystem::exists(output));
 
   const CommandResult resumed = run_octoray(with(args, {"--resume"}));
@@ -101,12 +82,21 @@ TEST(CliLongRunTest, KillNineKeepsTheLastCheckpointAndResumeGivesTheSameBytes) {
   EXPECT_EQ(read_file_bytes(output), read_file_bytes(dir / "whole.ot"));
   // A finished run leaves no checkpoint behind, nor the temporary of an interrupted write.
   EXPECT_FALSE(std::filesystem::exists(output + ".checkpoint"));
-  EXPECT_FALSE(std::filesystem::exists(tree));
+  EXPECT_FALSE(std::filesystem::exists(slot_a));
+  EXPECT_FALSE(std::filesystem::exists(slot_b));
   for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
     EXPECT_NE(entry.path().filename().string().rfind(".killed.ot", 0), 0u) << entry.path();
 }
 
-TEST(CliLongRunTest, SigintWritesTheMapSoFarAndResumeFinishesIt) {
+/// The file an interrupted run wrote its map so far to: OUT's stem + ".partial-N" + OUT's
+/// extension; empty when there is none.
+std::filesystem::path partial_map(const ScratchDir& dir, const std::string& stem) {
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+    if (entry.path().filename().string().rfind(stem + ".partial-", 0) == 0) return entry.path();
+  return {};
+}
+
+TEST(CliLongRunTest, SigintWritesTheMapSoFarBesideTheOutputAndResumeFinishesIt) {
   ScratchDir dir;
   ASSERT_EQ(run_octoray(long_run_args(dir / "whole.bt")).exit_code, 0);
   const std::string output = dir / "stopped.bt";
@@ -115,7 +105,11 @@ TEST(CliLongRunTest, SigintWritesTheMapSoFarAndResumeFinishesIt) {
   ASSERT_TRUE(wait_for_checkpoint(pid, output + ".checkpoint", 1)) << "the run ended before it could be stopped";
   kill(pid, SIGINT);
   EXPECT_EQ(wait_exit_code(pid), 128 + SIGINT);
-  EXPECT_NO_THROW(read_tree(output, to_log_odds(MapConfig{})));  // the map so far
+  // The map so far is beside the output, which an interrupted run never writes.
+  EXPECT_FALSE(std::filesystem::exists(output));
+  const std::filesystem::path partial = partial_map(dir, "stopped");
+  ASSERT_FALSE(partial.empty());
+  EXPECT_NO_THROW(read_tree(partial, to_log_odds(MapConfig{})));
 
   ASSERT_EQ(run_octoray(with(args, {"--resume"})).exit_code, 0);
   EXPECT_EQ(read_file_bytes(output), read_file_bytes(dir / "whole.bt"));

@@ -3,6 +3,7 @@
 // Parameters and their checks are graph2tree's, so the same arguments give the same file.
 // Long runs: --checkpoint-every and --resume (checkpoint.hpp), Ctrl-C (stop_signal.hpp).
 #include "checkpoint.hpp"
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "mls_output.hpp"
 #include "map_summary.hpp"
@@ -16,16 +17,14 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace octoray::cli {
@@ -51,14 +50,10 @@ struct MapArgs {
   MlsOutputOptions mls;
 };
 
-/// The option that sets a MapConfig field, to name in an error.
-std::string option_of(const std::string& field) {
-  if (field == "resolution_m") return "--resolution";
-  if (field == "max_range_m") return "--max-range";
-  if (field == "clamp_min" || field == "clamp_max") return "--clamping MIN MAX";
-  if (field == "prob_miss" || field == "prob_hit") return "--sensor MISS HIT";
-  return field;
-}
+const OptionNames kMapOptions{{"resolution_m", "--resolution"},  {"max_range_m", "--max-range"},
+                               {"clamp_min", "--clamping MIN MAX"}, {"clamp_max", "--clamping MIN MAX"},
+                               {"prob_miss", "--sensor MISS HIT"},  {"prob_hit", "--sensor MISS HIT"},
+                               {"threads", "--threads"},           {"device_index", "--device"}};
 
 /// The map parameters with --clamping and --sensor applied, checked by the library's rules
 /// (graph2tree's, so no argument it rejects is accepted here).
@@ -72,26 +67,8 @@ MapConfig map_config(const MapArgs& args) {
     config.prob_miss = (*sensor)[0];
     config.prob_hit = (*sensor)[1];
   }
-  try {
-    validate(config);
-  } catch (const InvalidConfig& error) {
-    throw std::invalid_argument(option_of(error.field()) + ": " + error.what());
-  }
+  validate_as_options(kMapOptions, [&] { validate(config); });
   return config;
-}
-
-/// Fails before any mapping work when the output could not be written at the end.
-void check_output(const MapArgs& args) {
-  const std::filesystem::path& output = args.output;
-  const std::string extension = output.extension().string();
-  if (extension != ".ot" && extension != ".bt")
-    throw IoError(output.string() + ": unknown octree extension '" + extension + "' (use .ot or .bt)");
-  const std::filesystem::path folder = output.parent_path().empty() ? "." : output.parent_path();
-  if (::access(folder.c_str(), W_OK) != 0)
-    throw IoError(output.string() + ": cannot write: folder '" + folder.string() + "': " + std::strerror(errno));
-  if (!args.mls.path.empty() && (args.checkpoint_every > 0 || args.resume))
-    throw std::invalid_argument("--mls cannot be combined with --checkpoint-every or --resume: checkpoints hold the "
-                                "octree only");
 }
 
 /// Everything that decides the map, one "name value" a line: a checkpoint resumes only a
@@ -118,6 +95,24 @@ ScanSourceOptions source_options(const MapArgs& args) {
   if (const auto& o = args.origin) options.origin = Eigen::Vector3f((*o)[0], (*o)[1], (*o)[2]);
   if (!args.pose_file.empty()) options.pose_file = args.pose_file;
   return options;
+}
+
+/// Everything that can fail before the first scan is mapped, so a bad argument or file
+/// costs no work: the parameters, the outputs, and every input opened (a .graph's node
+/// count checked against its size, a .bin's line of poses.txt, a PLY header, the pose file).
+MapConfig check_before_mapping(const MapArgs& args) {
+  const MapConfig config = map_config(args);
+  validate_as_options(kMapOptions, [&] { validate(MapperOptions{Backend::automatic, args.threads, args.device_index}); });
+  if (!args.mls.path.empty() && (args.checkpoint_every > 0 || args.resume))
+    throw std::invalid_argument("--mls cannot be combined with --checkpoint-every or --resume: checkpoints hold the "
+                                "octree only");
+  std::vector<std::filesystem::path> inputs = args.inputs;
+  if (!args.pose_file.empty()) inputs.push_back(args.pose_file);
+  check_output(args.output, {".ot", ".bt"}, inputs);
+  if (!args.mls.path.empty()) check_output(args.mls.path, {".mls"}, inputs);
+  const ScanSourceOptions options = source_options(args);
+  for (const auto& input : args.inputs) open_scan_source(input, options);
+  return config;
 }
 
 /// Moves a scan into the shifted frame: each coordinate minus the shift, computed in double
@@ -164,7 +159,7 @@ MapStart start_mapper(const MapArgs& args, const MapConfig& config, std::optiona
 /// Reads every input and inserts each scan the checkpoint does not hold yet, until the end
 /// or a signal; returns the scans read, over all inputs (as checkpoints count them).
 std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutput& mls,
-                            std::optional<Checkpoints>& checkpoints, const StopOnSignal& stop, MapTimes& times) {
+                            std::optional<Checkpoints>& checkpoints, StopOnSignal& stop, MapTimes& times) {
   Mapper& mapper = *start.mapper;
   const ScanSourceOptions options = source_options(args);
   ProgressBar progress;
@@ -182,8 +177,14 @@ std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutpu
       if (scans_total > start.scans_done) {  // else the checkpoint holds it already
         if (args.origin_shift) shift_scan(*scan, *args.origin_shift);
         const InsertStats before = mapper.stats();
-        mapper.insert(*scan);
-        mls.insert(*scan);
+        try {
+          mapper.insert(*scan);
+          mls.insert(*scan);
+        } catch (const std::bad_alloc&) {
+          throw IoError(args.inputs[input].string() + ": scan " + std::to_string(scans_done) + ": out of memory while "
+                        "mapping its " + std::to_string(scan->points_world.size()) + " points");
+        }
+        stop.save_on_signal();  // from now on a signal stops after this scan and saves the map
         if (const std::uint64_t dropped = mapper.stats().dropped_rays - before.dropped_rays; dropped > 0) {
           progress.finish();
           warn_dropped_rays(args.inputs[input], scans_done, dropped, mapper.stats().rays - before.rays,
@@ -207,10 +208,38 @@ std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutpu
   return scans_total;
 }
 
+/// Beside the output, never over it: an interrupted run must not replace a complete map.
+std::filesystem::path partial_path(const std::filesystem::path& output, std::uint64_t scans) {
+  return output.parent_path() /
+         (output.stem().string() + ".partial-" + std::to_string(scans) + output.extension().string());
+}
+
+/// Stopped by `signal` with `scans` in the tree (0: no scan mapped by this run): writes the
+/// map so far beside the output (and a checkpoint when the run makes them), says where,
+/// and returns 128 + signal.
+int finish_stopped(const MapArgs& args, const Mapper& mapper, std::optional<Checkpoints>& checkpoints,
+                   std::uint64_t scans, int signal) {
+  std::cout.flush();
+  std::cerr << "octoray: stopped by signal " << signal << " after " << scans << " scans; ";
+  if (scans == 0) {
+    std::cerr << "nothing was written" << std::endl;
+    return 128 + signal;
+  }
+  const std::filesystem::path partial = partial_path(args.output, scans);
+  write_tree(mapper.tree(), partial);
+  if (checkpoints) checkpoints->write(mapper.tree(), scans);
+  std::error_code ignored;
+  std::cerr << "the map so far is in " << partial.string() << "; " << args.output.string()
+            << (std::filesystem::exists(args.output, ignored) ? " was left as it was" : " was not written")
+            << (args.mls.path.empty() ? "" : "; the MLS map was not written")
+            << (checkpoints ? "; continue with --resume" : "") << std::endl;
+  return 128 + signal;
+}
+
 int run_map(const MapArgs& args) {
   const auto start_time = std::chrono::steady_clock::now();
-  const MapConfig config = map_config(args);
-  check_output(args);
+  StopOnSignal stop;  // until the first scan is mapped, a signal ends the run at once
+  const MapConfig config = check_before_mapping(args);
   MlsOutput mls(args.mls, config.max_range_m, args.threads);
   std::optional<Checkpoints> checkpoints;
   if (args.checkpoint_every > 0 || args.resume) checkpoints.emplace(args.output, map_parameters(args, config));
@@ -218,11 +247,12 @@ int run_map(const MapArgs& args) {
   Mapper& mapper = *start.mapper;
 
   MapTimes times;
-  const StopOnSignal stop;
   const std::uint64_t scans_read = insert_inputs(args, start, mls, checkpoints, stop, times);
   // Stopped while skipping, the tree still holds the checkpoint's scans.
   const std::uint64_t scans_in_tree = std::max(scans_read, start.scans_done);
-  if (scans_read < start.scans_done && !stop.signal())
+  if (const int signal = stop.signal())
+    return finish_stopped(args, mapper, checkpoints, scans_read > start.scans_done ? scans_in_tree : 0, signal);
+  if (scans_read < start.scans_done)
     throw IoError(checkpoints->sidecar().string() + ": the checkpoint holds " + std::to_string(start.scans_done) +
                   " scans but the inputs only " + std::to_string(scans_read));
 
@@ -232,13 +262,6 @@ int run_map(const MapArgs& args) {
   times.total_s = seconds_since(start_time);
   print_map_summary(std::cout, mapper, times, args.output);
   mls.write(std::cout);
-  if (stop.signal()) {
-    // The map so far is written; a checkpoint lets --resume finish the run.
-    if (checkpoints) checkpoints->write(mapper.tree(), scans_in_tree);
-    std::cerr << "octoray: stopped by signal " << stop.signal() << " after " << scans_in_tree << " scans; the map so far is in "
-              << args.output.string() << (checkpoints ? " (continue with --resume)" : "") << std::endl;
-    return 128 + stop.signal();
-  }
   if (checkpoints) checkpoints->remove();
   return kExitOk;
 }
@@ -264,8 +287,11 @@ void add_map_command(CLI::App& app, int& exit_code) {
   CLI::App* map = app.add_subcommand("map", "Map scans into an occupancy octree (.ot or .bt), as graph2tree would");
   map->add_option("inputs", args->inputs, "Scan files: .graph, KITTI .bin, .ply, .xyz")->required();
   map->add_option("-o,--output", args->output, "Output tree, .ot (full) or .bt (max-likelihood)")->required();
-  map->add_option("--resolution", args->config.resolution_m, "Voxel edge in metres")->capture_default_str();
+  map->add_option("--resolution", args->config.resolution_m, "Voxel edge in metres")
+      ->check(positive_number())
+      ->capture_default_str();
   map->add_option("--max-range", args->config.max_range_m, "Cut rays at this range in metres; negative: unlimited")
+      ->check(finite_number())
       ->capture_default_str();
   map->add_option("--backend", args->backend, backend_help_text())
       ->check(CLI::IsMember(backend_choices()))
@@ -273,17 +299,21 @@ void add_map_command(CLI::App& app, int& exit_code) {
   add_device_option(*map, args->device_index);
   add_mls_output_options(*map, args->mls);
   map->add_option("--threads", args->threads, "Worker threads; 0: all cores")
-      ->check(CLI::NonNegativeNumber)
+      ->check(at_least(0))
       ->capture_default_str();
-  map->add_option("--clamping", args->clamping, "Clamping probabilities MIN MAX (default 0.1192 0.971)");
-  map->add_option("--sensor", args->sensor, "Sensor model probabilities MISS HIT (default 0.4 0.7)");
-  map->add_option("--origin", args->origin, "Sensor origin X Y Z of .xyz/.ply scans (default 0 0 0)");
-  map->add_option("--pose", args->pose_file, "4x4 pose file of .ply/.xyz scans");
+  map->add_option("--clamping", args->clamping, "Clamping probabilities MIN MAX (default 0.1192 0.971)")
+      ->check(finite_number());
+  map->add_option("--sensor", args->sensor, "Sensor model probabilities MISS HIT (default 0.4 0.7)")
+      ->check(finite_number());
+  map->add_option("--origin", args->origin, "Sensor origin X Y Z of .xyz/.ply scans (default 0 0 0)")
+      ->check(finite_number());
+  map->add_option("--pose", args->pose_file, "4x4 pose file of .ply/.xyz scans (finite numbers)");
   map->add_option("--origin-shift", args->origin_shift,
-                  "Subtract X Y Z from every point and sensor origin (e.g. UTM data); the tree is in shifted coordinates");
+                  "Subtract X Y Z from every point and sensor origin (e.g. UTM data); the tree is in shifted coordinates")
+      ->check(finite_number());
   map->add_option("--checkpoint-every", args->checkpoint_every,
-                  "Write the map so far (OUTPUT.checkpoint-N.ot + OUTPUT.checkpoint) every N scans")
-      ->check(CLI::PositiveNumber);
+                  "Write the map so far (OUTPUT.checkpoint with OUTPUT.checkpoint-a.ot or -b.ot) every N scans")
+      ->check(at_least(1));
   map->add_flag("--resume", args->resume, "Continue a killed run from its last checkpoint (same arguments)");
   map->callback([args, &exit_code] { exit_code = run_command([&] { return run_map(*args); }); });
 }

@@ -3,9 +3,16 @@
 
 #include "support/octomap_oracle.hpp"
 
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
+#include <fcntl.h>
+#include <spawn.h>
 #include <stdexcept>
 #include <sys/wait.h>
+#include <thread>
+
+extern char** environ;
 
 namespace octoray::test {
 
@@ -34,6 +41,38 @@ CommandResult run_program(const std::string& program, const std::vector<std::str
 CommandResult run_octoray(const std::vector<std::string>& args) { return run_program(OCTORAY_CLI_PATH, args); }
 
 std::string octoray_cli_path() { return OCTORAY_CLI_PATH; }
+
+pid_t spawn_octoray(const std::vector<std::string>& args, const std::string& err_path) {
+  std::vector<std::string> words{octoray_cli_path()};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) throw std::runtime_error("cannot start " + words[0]);
+  return pid;
+}
+
+int wait_exit_within(pid_t pid, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) != pid) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
 
 std::string graph2tree_path() { return OCTORAY_GRAPH2TREE_PATH; }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <sys/types.h>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,13 @@ CommandResult run_program(const std::string& program, const std::vector<std::str
 CommandResult run_octoray(const std::vector<std::string>& args);
 /// Path of the octoray CLI of this build (for tests that start it themselves).
 std::string octoray_cli_path();
+
+/// Starts the CLI without waiting for it; its stdout is discarded, its stderr goes to
+/// `err_path`.
+pid_t spawn_octoray(const std::vector<std::string>& args, const std::string& err_path = "/dev/null");
+/// Waits up to `seconds` for `pid` to end: its exit code (128 + N when killed by signal N),
+/// or -1 when it was still running (it is then killed with SIGKILL and reaped).
+int wait_exit_within(pid_t pid, double seconds);
 
 /// Path of Debian's graph2tree, or empty when it was not found at configure time.
 std::string graph2tree_path();
