@@ -70,7 +70,14 @@ void KeyCollector::grow() {
   }
 }
 
-void emit_brick_updates(uint64_t brick_code, const KeyCollector::Brick& brick, std::vector<VoxelUpdate>& out) {
+std::size_t brick_update_count(const KeyCollector::Brick& brick) {
+  std::size_t count = 0;
+  for (unsigned word = 0; word < 8; ++word)
+    count += static_cast<std::size_t>(std::popcount(brick.free_bits[word] | brick.occupied_bits[word]));
+  return count;
+}
+
+VoxelUpdate* emit_brick_updates(uint64_t brick_code, const KeyCollector::Brick& brick, VoxelUpdate* out) {
   for (unsigned word = 0; word < 8; ++word) {
     const uint64_t occupied = brick.occupied_bits[word];
     uint64_t any = occupied | brick.free_bits[word];
@@ -78,9 +85,10 @@ void emit_brick_updates(uint64_t brick_code, const KeyCollector::Brick& brick, s
       const unsigned bit = static_cast<unsigned>(std::countr_zero(any));
       any &= any - 1;
       const uint64_t morton = (brick_code << 9) | (word << 6) | bit;
-      out.push_back((morton << 1) | ((occupied >> bit) & 1));
+      *out++ = (morton << 1) | ((occupied >> bit) & 1);
     }
   }
+  return out;
 }
 
 std::vector<uint64_t> KeyCollector::brick_codes() const {
@@ -94,7 +102,12 @@ void KeyCollector::extract_sorted(std::vector<VoxelUpdate>& out) const {
   std::vector<uint32_t> order(codes.size());
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return codes[a] < codes[b]; });
-  for (uint32_t index : order) emit_brick_updates(codes[index], bricks_[index], out);
+  std::size_t count = 0;
+  for (const Brick& brick : bricks_) count += brick_update_count(brick);
+  const std::size_t first = out.size();
+  out.resize(first + count);
+  VoxelUpdate* end = out.data() + first;
+  for (uint32_t index : order) end = emit_brick_updates(codes[index], bricks_[index], end);
 }
 
 }  // namespace octoray::detail

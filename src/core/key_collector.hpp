@@ -26,6 +26,33 @@ class KeyCollector {
   void add_free(const Key& key) { add(key, false); }
   void add_occupied(const Key& key) { add(key, true); }
 
+  /// The brick of packed brick coordinates (`packed_brick`), created empty when new. The
+  /// reference holds until the next brick is created.
+  Brick& brick_at(uint64_t packed) { return bricks_[find_or_insert(packed)]; }
+
+  /// Adds keys through a brick pointer of its own: a local Cursor stays in registers in a
+  /// ray walk, where the collector's members would be reloaded after every bit store. All
+  /// bricks created while a cursor is in use must come through that cursor.
+  class Cursor {
+   public:
+    explicit Cursor(KeyCollector& collector) : collector_(collector) {}
+    void add_free(const Key& key) { set_bit(brick_for(key).free_bits, key); }
+    void add_occupied(const Key& key) { set_bit(brick_for(key).occupied_bits, key); }
+
+   private:
+    Brick& brick_for(const Key& key) {
+      const uint64_t packed = packed_brick(key);
+      if (packed != packed_) {
+        brick_ = &collector_.brick_at(packed);
+        packed_ = packed;
+      }
+      return *brick_;
+    }
+    KeyCollector& collector_;
+    uint64_t packed_ = ~uint64_t{0};
+    Brick* brick_ = nullptr;
+  };
+
   /// Forgets all keys, keeping the memory for the next scan.
   void clear();
   bool empty() const { return bricks_.empty(); }
@@ -37,19 +64,25 @@ class KeyCollector {
   std::vector<uint64_t> brick_codes() const;
   const Brick& brick(std::size_t i) const { return bricks_[i]; }
 
-  /// Appends the sorted unique updates of all keys added since clear().
+  /// Appends the sorted unique updates of all keys added since clear(); `out` grows once,
+  /// by the exact count.
   void extract_sorted(std::vector<VoxelUpdate>& out) const;
 
  private:
+  static uint64_t packed_brick(const Key& key) {
+    return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 13) | ((uint64_t{key.z} >> 3) << 26);
+  }
+  static void set_bit(uint64_t* bits, const Key& key) {
+    const unsigned local = kLocalMorton[(key.x & 7) | ((key.y & 7) << 3) | ((key.z & 7) << 6)];
+    bits[local >> 6] |= uint64_t{1} << (local & 63);
+  }
   void add(const Key& key, bool occupied) {
-    const uint64_t packed = (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 13) | ((uint64_t{key.z} >> 3) << 26);
+    const uint64_t packed = packed_brick(key);
     if (packed != last_packed_) {
       last_index_ = find_or_insert(packed);
       last_packed_ = packed;
     }
-    const unsigned local = kLocalMorton[(key.x & 7) | ((key.y & 7) << 3) | ((key.z & 7) << 6)];
-    uint64_t* bits = occupied ? bricks_[last_index_].occupied_bits : bricks_[last_index_].free_bits;
-    bits[local >> 6] |= uint64_t{1} << (local & 63);
+    set_bit(occupied ? bricks_[last_index_].occupied_bits : bricks_[last_index_].free_bits, key);
   }
   uint32_t find_or_insert(uint64_t packed);
   void grow();
@@ -65,7 +98,11 @@ class KeyCollector {
   uint32_t last_index_ = 0;
 };
 
-/// Emits the updates of one brick, in Morton order, occupied winning over free.
-void emit_brick_updates(uint64_t brick_code, const KeyCollector::Brick& brick, std::vector<VoxelUpdate>& out);
+/// How many updates a brick emits: its voxels in either set.
+std::size_t brick_update_count(const KeyCollector::Brick& brick);
+
+/// Writes the updates of one brick at `out`, in Morton order, occupied winning over free;
+/// returns the end of what it wrote (brick_update_count entries).
+VoxelUpdate* emit_brick_updates(uint64_t brick_code, const KeyCollector::Brick& brick, VoxelUpdate* out);
 
 }  // namespace octoray::detail

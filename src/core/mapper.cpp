@@ -25,15 +25,16 @@ struct Mapper::Impl {
   tbb::task_group merging;  ///< used inside `arena` only
   std::unique_ptr<detail::UpdateStage> stage;
   detail::ScanUpdates computing;  ///< the scan in stages 1-2
-  detail::ScanUpdates pending;    ///< computed, waiting for stage 3
+  detail::ScanUpdates pending;    ///< computed, waiting for stage 3 (double buffered only)
   bool has_pending = false;
 
-  /// Stage 3 of the pending scan, in the calling thread's arena; returns its seconds.
-  double merge_pending(Octree& tree) {
+  /// Stage 3 of one scan, in the calling thread's arena; returns its seconds.
+  double merge(Octree& tree, const detail::ScanUpdates& scan) {
     const auto start = std::chrono::steady_clock::now();
-    detail::apply_updates(tree, pending.updates, entry.parallel_merge);
+    detail::apply_updates(tree, scan.updates, entry.parallel_merge);
     return seconds_since(start);
   }
+  double merge_pending(Octree& tree) { return merge(tree, pending); }
 };
 
 void validate(const MapperOptions& options) {
@@ -121,9 +122,13 @@ void Mapper::insert(const Scan& scan) {
   stats_.device_traverse_s += computed.device_traverse_s;
   stats_.device_compact_s += computed.device_compact_s;
 
-  std::swap(impl.computing, impl.pending);
-  impl.has_pending = true;
-  if (!impl.entry.double_buffered) flush();
+  if (impl.entry.double_buffered) {
+    std::swap(impl.computing, impl.pending);
+    impl.has_pending = true;
+  } else {
+    // Merged from the buffer it was computed in: one scan's updates in memory, not two.
+    stats_.merge_s += impl.arena.execute([&] { return impl.merge(tree_, impl.computing); });
+  }
 }
 
 void Mapper::flush() {

@@ -41,8 +41,9 @@ inline double octomap_norm(const Eigen::Vector3f& v) {
 
 /// Calls `emit_free(key)` for each free key of the ray, origin voxel first; false when the
 /// origin or the end lies outside the key range (OctoMap then drops the whole ray).
+/// Always inlined (as trace_point): the emitters' state then stays in registers.
 template <class EmitFree>
-bool compute_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
+[[gnu::always_inline]] inline bool compute_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
                       const TraversalParams& tp, EmitFree&& emit_free) {
   const auto key_origin = point_to_key(origin, tp.inverse_resolution);
   const auto key_end = point_to_key(end, tp.inverse_resolution);
@@ -97,7 +98,7 @@ bool compute_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
 enum class RayResult { traced, dropped };
 
 template <class EmitFree, class EmitOccupied>
-RayResult trace_point(const Eigen::Vector3f& origin, const Eigen::Vector3f& point,
+[[gnu::always_inline]] inline RayResult trace_point(const Eigen::Vector3f& origin, const Eigen::Vector3f& point,
                       const TraversalParams& tp, EmitFree&& emit_free, EmitOccupied&& emit_occupied) {
   const Eigen::Vector3f offset = point - origin;
   if (tp.max_range_m < 0.0 || octomap_norm(offset) <= tp.max_range_m) {

@@ -15,6 +15,7 @@ namespace octoray::detail {
 inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
                          const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
   RayCounters run;
+  KeyCollector::Cursor cursor(collector);
   for (const Eigen::Vector3f& point : points) {
     if (!is_finite(point)) {
       ++run.non_finite_points;
@@ -24,10 +25,10 @@ inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::V
     const RayResult result = trace_point(
         origin, point, params,
         [&](const Key& key) {
-          collector.add_free(key);
+          cursor.add_free(key);
           ++run.ray_steps;
         },
-        [&](const Key& key) { collector.add_occupied(key); });
+        [&](const Key& key) { cursor.add_occupied(key); });
     if (result == RayResult::dropped) ++run.dropped_rays;
   }
   counters += run;

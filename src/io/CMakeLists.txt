@@ -1,5 +1,6 @@
 target_sources(octoray PRIVATE
   atomic_file.cpp
+  binary_tree_body.cpp
   binary_file.cpp
   graph_reader.cpp
   kitti_reader.cpp

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // OctoMap's .ot and .bt files, byte for byte as OcTree::write and OcTree::writeBinary.
 #include "io/atomic_file.hpp"
+#include "io/binary_tree_body.hpp"
 
 #include <octoray/io.hpp>
 
@@ -28,44 +29,34 @@ void write_header(std::ostream& out, const char* first_line, std::size_t node_co
   out << "data\n";
 }
 
-/// 2 bits a child, children 0-3 then 4-7: free leaf 01, occupied leaf 10, inner 11.
-void write_binary_node(std::ostream& out, const Octree& tree, NodeRef node) {
-  uint8_t bytes[2] = {0, 0};
-  for (int i = 0; i < 8; ++i) {
-    if (!tree.child_exists(node, i)) continue;
-    const NodeRef child = tree.child(node, i);
-    unsigned bits;
-    if (tree.has_children(child)) bits = 3;
-    else bits = tree.is_occupied(tree.log_odds(child)) ? 2 : 1;
-    bytes[i / 4] |= static_cast<uint8_t>(bits << (2 * (i % 4)));
-  }
-  out.write(reinterpret_cast<const char*>(bytes), 2);
-  for (int i = 0; i < 8; ++i) {
-    if (tree.child_exists(node, i) && tree.has_children(tree.child(node, i)))
-      write_binary_node(out, tree, tree.child(node, i));
-  }
-}
-
 }  // namespace
 
 void write_ot(const Octree& tree, const std::filesystem::path& path) {
   detail::write_atomically(path, [&](std::ostream& out) {
     write_header(out, kOtFirstLine, tree.node_count(), tree.resolution_m());
+    // 5 bytes a node, gathered into blocks: two stream calls a node cost more than the tree walk.
+    constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
+    std::vector<char> block;
+    block.reserve(kBlockBytes);
     tree.for_each_node_preorder([&](const PreorderNode& node) {
-      out.write(reinterpret_cast<const char*>(&node.log_odds), sizeof(float));
-      out.put(static_cast<char>(node.child_mask));
+      const char* value = reinterpret_cast<const char*>(&node.log_odds);
+      block.insert(block.end(), value, value + sizeof(float));
+      block.push_back(static_cast<char>(node.child_mask));
+      if (block.size() + 5 > kBlockBytes) {
+        out.write(block.data(), static_cast<std::streamsize>(block.size()));
+        block.clear();
+      }
     });
+    out.write(block.data(), static_cast<std::streamsize>(block.size()));
   });
 }
 
 void write_bt(const Octree& tree, const std::filesystem::path& path) {
-  // writeBinary converts to max-likelihood and prunes first; do it on a copy.
-  Octree ml = tree;
-  ml.to_max_likelihood();
-  ml.prune();
+  // writeBinary's max-likelihood, pruned tree, read off this tree without copying it.
+  const detail::BinaryTreeBody body = detail::binary_tree_body(tree);
   detail::write_atomically(path, [&](std::ostream& out) {
-    write_header(out, kBtFirstLine, ml.node_count(), ml.resolution_m());
-    if (const auto root = ml.root()) write_binary_node(out, ml, *root);
+    write_header(out, kBtFirstLine, body.node_count, tree.resolution_m());
+    out.write(body.bytes.data(), static_cast<std::streamsize>(body.bytes.size()));
   });
 }
 

@@ -70,7 +70,8 @@ class TbbStage final : public UpdateStage {
     tbb::parallel_sort(bricks_.begin(), bricks_.end(),
                        [](const BrickRef& a, const BrickRef& b) { return a.code < b.code; });
 
-    // Each chunk of bricks emits into its own vector; chunks start at a new brick code.
+    // Chunks of bricks start at a new brick code. Each chunk counts its updates, then
+    // writes them at its offset in `out`: no per-chunk vectors, no copy.
     const std::size_t chunk_count = std::max<std::size_t>(1, std::min<std::size_t>(64, bricks_.size() / 256));
     std::vector<std::size_t> starts(chunk_count + 1, bricks_.size());
     for (std::size_t c = 0; c < chunk_count; ++c) {
@@ -78,34 +79,51 @@ class TbbStage final : public UpdateStage {
       while (s > 0 && s < bricks_.size() && bricks_[s].code == bricks_[s - 1].code) ++s;
       starts[c] = s;
     }
-    chunks_.resize(chunk_count);
+    std::vector<std::size_t> offsets(chunk_count + 1, 0);
     tbb::parallel_for(std::size_t{0}, chunk_count, [&](std::size_t c) {
-      std::vector<VoxelUpdate>& chunk = chunks_[c];
-      chunk.clear();
-      for (std::size_t i = starts[c]; i < starts[c + 1];) {
-        KeyCollector::Brick combined = *bricks_[i].brick;
-        std::size_t j = i + 1;
-        for (; j < bricks_.size() && bricks_[j].code == bricks_[i].code; ++j) {
-          for (int w = 0; w < 8; ++w) {
-            combined.free_bits[w] |= bricks_[j].brick->free_bits[w];
-            combined.occupied_bits[w] |= bricks_[j].brick->occupied_bits[w];
-          }
-        }
-        emit_brick_updates(bricks_[i].code, combined, chunk);
-        i = j;
-      }
+      std::size_t count = 0;
+      for_each_combined(starts[c], starts[c + 1], [&](uint64_t, const KeyCollector::Brick& brick) {
+        count += brick_update_count(brick);
+      });
+      offsets[c + 1] = count;
     });
-    std::size_t total = 0;
-    for (const auto& chunk : chunks_) total += chunk.size();
-    out.updates.reserve(total);
-    for (const auto& chunk : chunks_) out.updates.insert(out.updates.end(), chunk.begin(), chunk.end());
+    for (std::size_t c = 0; c < chunk_count; ++c) offsets[c + 1] += offsets[c];
+    out.updates.resize(offsets[chunk_count]);
+    tbb::parallel_for(std::size_t{0}, chunk_count, [&](std::size_t c) {
+      VoxelUpdate* end = out.updates.data() + offsets[c];
+      for_each_combined(starts[c], starts[c + 1], [&](uint64_t code, const KeyCollector::Brick& brick) {
+        end = emit_brick_updates(code, brick, end);
+      });
+    });
+  }
+
+  /// Calls `f(code, brick)` for each brick code in bricks_[first, last), the bricks of all
+  /// threads with that code OR-ed together.
+  template <class F>
+  void for_each_combined(std::size_t first, std::size_t last, F&& f) const {
+    for (std::size_t i = first; i < last;) {
+      std::size_t j = i + 1;
+      if (j == last || bricks_[j].code != bricks_[i].code) {
+        f(bricks_[i].code, *bricks_[i].brick);  // one thread's brick alone: no copy
+        i = j;
+        continue;
+      }
+      KeyCollector::Brick combined = *bricks_[i].brick;
+      for (; j < last && bricks_[j].code == bricks_[i].code; ++j) {
+        for (int w = 0; w < 8; ++w) {
+          combined.free_bits[w] |= bricks_[j].brick->free_bits[w];
+          combined.occupied_bits[w] |= bricks_[j].brick->occupied_bits[w];
+        }
+      }
+      f(bricks_[i].code, combined);
+      i = j;
+    }
   }
 
   TraversalParams params_;
   tbb::task_arena arena_;
   tbb::enumerable_thread_specific<ThreadState> states_;
   std::vector<BrickRef> bricks_;
-  std::vector<std::vector<VoxelUpdate>> chunks_;
 };
 
 }  // namespace

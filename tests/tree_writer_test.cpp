@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The .bt writer reads writeBinary's max-likelihood, pruned tree off the original tree
+// without copying it, so its subtle cases are checked against liboctomap on trees built
+// for them: pruned leaves whose log-odds differ but whose max-likelihood values agree, and
+// prune() stopping at the first depth where nothing collapses.
+#include "support/octomap_oracle.hpp"
+#include "support/scratch_dir.hpp"
+
+#include <octoray/io.hpp>
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <random>
+
+namespace octoray {
+namespace {
+
+/// Aligned cubes of 1-8 voxels, each set to one of a few log-odds (two of them occupied,
+/// two free), with holes: OctoMap prunes equal cubes on insertion, so the tree holds
+/// pruned leaves of different values at several depths.
+std::unique_ptr<octomap::OcTree> blocky_tree(unsigned seed) {
+  auto tree = std::make_unique<octomap::OcTree>(0.1);
+  std::mt19937 rng(seed);
+  const float values[] = {-1.5f, -0.25f, 0.5f, 2.0f};
+  const int region = 32;  // voxels a side
+  for (int cube = 0; cube < 160; ++cube) {
+    const int edge = 1 << (rng() % 4);
+    const int x0 = (static_cast<int>(rng() % region) / edge) * edge;
+    const int y0 = (static_cast<int>(rng() % region) / edge) * edge;
+    const int z0 = (static_cast<int>(rng() % region) / edge) * edge;
+    const float value = values[rng() % 4];
+    for (int x = x0; x < x0 + edge; ++x)
+      for (int y = y0; y < y0 + edge; ++y)
+        for (int z = z0; z < z0 + edge; ++z) {
+          const octomap::OcTreeKey key(static_cast<uint16_t>(32768 + x), static_cast<uint16_t>(32768 + y),
+                                       static_cast<uint16_t>(32768 + z));
+          tree->setNodeValue(key, value);
+        }
+  }
+  return tree;
+}
+
+TEST(TreeWriter, BtAndOtBytesEqualOctoMapsOnBlockyTrees) {
+  const test::ScratchDir dir;
+  for (unsigned seed = 0; seed < 40; ++seed) {
+    const auto reference = blocky_tree(seed);
+    const Octree tree = Octree::from_octomap(*reference);
+    const auto bt = dir.path() / "t.bt", ot = dir.path() / "t.ot";
+    write_bt(tree, bt);
+    write_ot(tree, ot);
+    EXPECT_TRUE(test::read_file_bytes(bt.string()) == test::octomap_bt_bytes(*reference)) << "seed " << seed;
+    EXPECT_TRUE(test::read_file_bytes(ot.string()) == test::octomap_ot_bytes(*reference)) << "seed " << seed;
+  }
+}
+
+TEST(TreeWriter, EmptyTreeAndSingleVoxel) {
+  const test::ScratchDir dir;
+  octomap::OcTree reference(0.2);
+  const auto bt = dir.path() / "t.bt";
+  write_bt(Octree::from_octomap(reference), bt);
+  EXPECT_TRUE(test::read_file_bytes(bt.string()) == test::octomap_bt_bytes(reference));
+  reference.updateNode(octomap::point3d(1.0f, 2.0f, 3.0f), true);
+  write_bt(Octree::from_octomap(reference), bt);
+  EXPECT_TRUE(test::read_file_bytes(bt.string()) == test::octomap_bt_bytes(reference));
+}
+
+}  // namespace
+}  // namespace octoray
