@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// OcTree::castRay as a resumable walk, so that one thread can interleave several rays and
+// keep many memory accesses in flight: the cost of a ray cast is the tree lookup of every
+// voxel, and at the deep levels each lookup waits on memory.
+#pragma once
+
+#include "core/octree_storage.hpp"
+#include "core/ray_keys.hpp"
+
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+
+namespace octoray::detail {
+
+/// Answers OcTree::search(key) for a walk of neighbouring keys, one tree level per
+/// descend() call. The nodes above the depth where the new key's bits first differ from
+/// the previous key's are that key's, so a lookup starts there, not at the root. Each call
+/// prefetches what the next one reads.
+class PathSearch {
+ public:
+  enum class Found { pending, leaf, unknown };
+
+  explicit PathSearch(const OctreeStorage& impl) : impl_(impl), empty_(!impl.has_root) {}
+
+  /// Starts looking up `key`.
+  void begin(const Key& key) {
+    if (empty_) return;
+    if (reached_ < 0) {
+      path_[0] = NodeRef{kRootArena, 0};
+      depth_ = 0;
+    } else {
+      const auto differing = static_cast<uint16_t>((key.x ^ key_.x) | (key.y ^ key_.y) | (key.z ^ key_.z));
+      depth_ = std::min(std::countl_zero(differing), reached_);  // leading equal bits = shared depth
+    }
+    key_ = key;
+    load(path_[depth_]);
+  }
+
+  /// One level down: `leaf` when a node without children covers the key (log_odds()),
+  /// `unknown` when the key's child is missing, else `pending`.
+  Found descend() {
+    if (empty_) return Found::unknown;
+    if (children_ == kNoChildren) {
+      reached_ = depth_;
+      return Found::leaf;
+    }
+    const uint32_t arena = OctreeStorage::child_arena(path_[depth_]);
+    const int pos = child_index_at(key_, depth_);
+    if (!((impl_.arenas[arena].masks[children_] >> pos) & 1)) {
+      reached_ = depth_;
+      return Found::unknown;
+    }
+    path_[++depth_] = NodeRef{arena, children_ * 8 + static_cast<uint32_t>(pos)};
+    load(path_[depth_]);
+    return Found::pending;
+  }
+
+  float log_odds() const { return log_odds_; }
+
+ private:
+  /// Reads the node the lookup is at and prefetches its children's mask and the child
+  /// the key goes to.
+  void load(NodeRef ref) {
+    const Node& node = impl_.node(ref);
+    children_ = node.children;
+    log_odds_ = node.log_odds;
+    if (children_ == kNoChildren) return;
+    const Arena& arena = impl_.arenas[OctreeStorage::child_arena(ref)];
+    __builtin_prefetch(&arena.masks[children_]);
+    __builtin_prefetch(arena.block_nodes(children_) + child_index_at(key_, depth_));
+  }
+
+  const OctreeStorage& impl_;
+  bool empty_;  ///< a tree without root: every key is unknown
+  std::array<NodeRef, kTreeDepth + 1> path_;
+  int depth_ = 0;     ///< depth of the node the lookup is at
+  int reached_ = -1;  ///< depth where the last lookup ended (path_ valid down to it); -1: none
+  Key key_;
+  uint32_t children_ = kNoChildren;  ///< of the node at depth_
+  float log_odds_ = 0.0f;            ///< of the node at depth_
+};
+
+/// castRay's walk after its origin: its DDA (which adds the half-voxel offset in double,
+/// where computeRayKeys rounds it to float), the key-range edge, the max range and the
+/// answer for each voxel looked up.
+class RayWalk {
+ public:
+  /// The castRay of one ray up to its first step; false when that already answers
+  /// (result()). `search` looks up the origin (it may keep a previous walk's path).
+  bool start(double resolution_m, float occupied_log_odds, const Eigen::Vector3f& origin_m,
+             const Eigen::Vector3f& direction_in, bool ignore_unknown, double max_range_m, PathSearch& search) {
+    result_ = RayHit{};
+    resolution_m_ = resolution_m;
+    occupied_ = occupied_log_odds;
+    ignore_unknown_ = ignore_unknown;
+    origin_ = origin_m;
+    const auto origin_key = point_to_key(origin_m, 1.0 / resolution_m);
+    if (!origin_key) return false;
+    current_[0] = origin_key->x;
+    current_[1] = origin_key->y;
+    current_[2] = origin_key->z;
+    search.begin(*origin_key);
+    PathSearch::Found found;
+    while ((found = search.descend()) == PathSearch::Found::pending) {
+    }
+    if (found == PathSearch::Found::leaf) {
+      if (search.log_odds() >= occupied_) return finish(true);
+    } else if (!ignore_unknown) {
+      return finish(false);
+    }
+
+    Eigen::Vector3f direction = direction_in;  // Vector3::normalized()
+    const double length = octomap_norm(direction_in);
+    if (length > 0)
+      for (int axis = 0; axis < 3; ++axis) direction[axis] /= static_cast<float>(length);
+    for (int i = 0; i < 3; ++i) {
+      step_[i] = direction[i] > 0.0f ? 1 : (direction[i] < 0.0f ? -1 : 0);
+      if (step_[i] != 0) {
+        const double voxel_border = key_to_coord(current_[i], resolution_m) + double(step_[i] * resolution_m * 0.5);
+        t_max_[i] = (voxel_border - origin_m[i]) / direction[i];
+        t_delta_[i] = resolution_m / std::fabs(direction[i]);
+      } else {
+        t_max_[i] = std::numeric_limits<double>::max();
+        t_delta_[i] = std::numeric_limits<double>::max();
+      }
+      centre_[i] = static_cast<float>(key_to_coord(current_[i], resolution_m));
+    }
+    if (step_[0] == 0 && step_[1] == 0 && step_[2] == 0) return false;  // castRay sets no end
+    max_range_set_ = max_range_m > 0.0;
+    max_range_sq_ = max_range_m * max_range_m;
+    return true;
+  }
+
+  /// Steps to the next voxel and begins its lookup; false when the walk ends there first.
+  bool step(PathSearch& search) {
+    int dim;
+    if (t_max_[0] < t_max_[1]) {
+      dim = t_max_[0] < t_max_[2] ? 0 : 2;
+    } else {
+      dim = t_max_[1] < t_max_[2] ? 1 : 2;
+    }
+    if ((step_[dim] < 0 && current_[dim] == 0) || (step_[dim] > 0 && current_[dim] == 2 * kTreeMaxVal - 1))
+      return finish(false);  // the edge of the key range
+    current_[dim] = static_cast<uint16_t>(current_[dim] + step_[dim]);
+    t_max_[dim] += t_delta_[dim];
+    centre_[dim] = static_cast<float>(key_to_coord(current_[dim], resolution_m_));
+    if (max_range_set_) {
+      // float differences and squares summed in double, as castRay on point3d.
+      double distance_sq = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        const float d = centre_[j] - origin_[j];
+        distance_sq += d * d;
+      }
+      if (distance_sq > max_range_sq_) return finish(false);
+    }
+    search.begin(Key{current_[0], current_[1], current_[2]});
+    return true;
+  }
+
+  /// The current voxel's lookup ended: false when that answers the cast.
+  bool visit(PathSearch::Found found, float log_odds) {
+    if (found == PathSearch::Found::leaf) return log_odds >= occupied_ ? finish(true) : true;
+    return ignore_unknown_ ? true : finish(false);
+  }
+
+  const RayHit& result() const { return result_; }
+
+ private:
+  bool finish(bool hit) {
+    result_.hit = hit;
+    result_.has_end = true;
+    result_.end_key = Key{current_[0], current_[1], current_[2]};
+    for (int axis = 0; axis < 3; ++axis) result_.end_m[axis] = static_cast<float>(key_to_coord(current_[axis], resolution_m_));
+    return false;
+  }
+
+  RayHit result_;
+  double resolution_m_ = 0.1;
+  float occupied_ = 0.0f;
+  bool ignore_unknown_ = false;
+  bool max_range_set_ = false;
+  double max_range_sq_ = 0.0;
+  Eigen::Vector3f origin_;
+  uint16_t current_[3] = {0, 0, 0};
+  int step_[3] = {0, 0, 0};
+  double t_max_[3] = {0, 0, 0};
+  double t_delta_[3] = {0, 0, 0};
+  float centre_[3] = {0, 0, 0};  ///< castRay's `end`: the float centre of current_
+};
+
+}  // namespace octoray::detail
