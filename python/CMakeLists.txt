@@ -9,13 +9,23 @@ set_target_properties(octoray_python PROPERTIES OUTPUT_NAME octoray
 target_link_libraries(octoray_python PRIVATE octoray::octoray TBB::tbb)
 target_compile_options(octoray_python PRIVATE -ffp-contract=off -Wall -Wextra)
 
-# Default: the chosen interpreter's own site-packages (a venv's when Python_EXECUTABLE is
-# the venv's python; /usr/local/lib/python3.X/dist-packages for Debian's /usr/bin/python3).
-execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
-                OUTPUT_VARIABLE octoray_python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
-set(OCTORAY_PYTHON_INSTALL_DIR "${octoray_python_platlib}" CACHE PATH
-    "Folder `cmake --install` puts the Python module in (absolute, or relative to the prefix)")
-install(TARGETS octoray_python LIBRARY DESTINATION ${OCTORAY_PYTHON_INSTALL_DIR} COMPONENT python)
+# Default: the chosen interpreter's own site-packages, relative to the install prefix when
+# it lies under it (/usr/bin/python3 and the default prefix /usr/local:
+# lib/python3.X/dist-packages, which Debian's python3 searches), else absolute (a venv's
+# site-packages when Python_EXECUTABLE is the venv's python).
+set(OCTORAY_PYTHON_INSTALL_DIR "" CACHE PATH
+    "Folder `cmake --install` puts the Python module in (empty: the interpreter's site-packages)")
+set(octoray_python_install_dir "${OCTORAY_PYTHON_INSTALL_DIR}")
+if(NOT octoray_python_install_dir)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                  OUTPUT_VARIABLE octoray_python_install_dir OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  cmake_path(IS_PREFIX CMAKE_INSTALL_PREFIX "${octoray_python_install_dir}" NORMALIZE under_prefix)
+  if(under_prefix)
+    cmake_path(RELATIVE_PATH octoray_python_install_dir BASE_DIRECTORY "${CMAKE_INSTALL_PREFIX}")
+  endif()
+endif()
+message(STATUS "octoray Python module installs into ${octoray_python_install_dir}")
+install(TARGETS octoray_python LIBRARY DESTINATION ${octoray_python_install_dir} COMPONENT python)
 
 if(OCTORAY_BUILD_TESTS)
   add_subdirectory(tests)

@@ -17,3 +17,9 @@ foreach(name test_mapper test_tree test_scans test_mls)
             ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${name}.py)
   set_tests_properties(python_${name} PROPERTIES TIMEOUT 300 LABELS python)
 endforeach()
+
+# The example docs/python.md shows runs as it is written there.
+add_test(NAME python_example
+  COMMAND ${CMAKE_COMMAND} -E env ${octoray_python_test_env}
+          ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/python/examples/map_ouster.py ${CMAKE_CURRENT_BINARY_DIR}/example)
+set_tests_properties(python_example PROPERTIES TIMEOUT 300 LABELS python)
