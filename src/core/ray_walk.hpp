@@ -182,7 +182,7 @@ class RayWalk {
   bool ignore_unknown_ = false;
   bool max_range_set_ = false;
   double max_range_sq_ = 0.0;
-  Eigen::Vector3f origin_;
+  Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
   uint16_t current_[3] = {0, 0, 0};
   int step_[3] = {0, 0, 0};
   double t_max_[3] = {0, 0, 0};
