@@ -23,3 +23,6 @@ if(OCTORAY_WITH_VULKAN)
 endif()
 add_executable(octoray_mls_bench mls_bench.cpp)
 target_link_libraries(octoray_mls_bench PRIVATE octoray_bench_data benchmark::benchmark)
+
+add_executable(octoray_bridge_bench bridge_bench.cpp)
+target_link_libraries(octoray_bridge_bench PRIVATE octoray_bench_data benchmark::benchmark)

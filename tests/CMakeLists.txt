@@ -16,6 +16,7 @@ function(octoray_add_test name)
 endfunction()
 
 octoray_add_test(octree_test octree_test.cpp)
+octoray_add_test(octomap_bridge_test octomap_bridge_test.cpp)
 octoray_add_test(exactness_test exactness_test.cpp)
 octoray_add_test(mapper_test mapper_test.cpp)
 octoray_add_test(batch_update_test batch_update_test.cpp)

@@ -4,6 +4,7 @@ target_sources(octoray PRIVATE
   key_collector.cpp
   mapper.cpp
   octree.cpp
+  octomap_bridge.cpp
   octree_ops.cpp
   octree_update.cpp
   serial_stage.cpp

@@ -1,13 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Whole-tree operations with OctoMap's semantics: prune, expand, max-likelihood,
-// inner occupancy, and conversion to and from octomap::OcTree.
+// inner occupancy.
 #include "core/octree_storage.hpp"
-
-#include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <limits>
-#include <sstream>
 
 namespace octoray {
 
@@ -111,61 +108,6 @@ void update_inner_recursive(detail::OctreeStorage& impl, NodeRef ref) {
 
 void Octree::update_inner_occupancy() {
   if (impl_->has_root) update_inner_recursive(*impl_, kRootRef);
-}
-
-namespace {
-void copy_from_octomap(const octomap::OcTree& source, const octomap::OcTreeNode* from,
-                       detail::OctreeStorage& impl, NodeRef to) {
-  impl.node(to).log_odds = from->getLogOdds();
-  if (!source.nodeHasChildren(from)) return;
-  uint8_t mask = 0;
-  for (unsigned i = 0; i < 8; ++i)
-    if (source.nodeChildExists(from, i)) mask |= static_cast<uint8_t>(1u << i);
-  impl.node(to).children = impl.arenas[detail::OctreeStorage::child_arena(to)].allocate_block(mask, 0.0f);
-  for (unsigned i = 0; i < 8; ++i)
-    if ((mask >> i) & 1) copy_from_octomap(source, source.getNodeChild(from, i), impl, impl.child(to, i));
-}
-}  // namespace
-
-Octree Octree::from_octomap(const octomap::OcTree& source) {
-  LogOddsParams params;
-  params.hit = source.getProbHitLog();
-  params.miss = source.getProbMissLog();
-  params.clamp_min = source.getClampingThresMinLog();
-  params.clamp_max = source.getClampingThresMaxLog();
-  params.occupied = source.getOccupancyThresLog();
-  Octree tree(source.getResolution(), params);
-  if (source.getRoot() != nullptr) {
-    tree.impl_->has_root = true;
-    copy_from_octomap(source, source.getRoot(), *tree.impl_, kRootRef);
-  }
-  return tree;
-}
-
-namespace {
-// OcTree has setters for probabilities only; the log-odds must be set as they are.
-struct OcTreeWithLogOdds : octomap::OcTree {
-  OcTreeWithLogOdds(double resolution_m, const LogOddsParams& params) : OcTree(resolution_m) {
-    prob_hit_log = params.hit;
-    prob_miss_log = params.miss;
-    clamping_thres_min = params.clamp_min;
-    clamping_thres_max = params.clamp_max;
-    occ_prob_thres_log = params.occupied;
-  }
-};
-}  // namespace
-
-std::unique_ptr<octomap::OcTree> Octree::to_octomap() const {
-  std::unique_ptr<octomap::OcTree> tree = std::make_unique<OcTreeWithLogOdds>(resolution_m_, params_);
-  if (!impl_->has_root) return tree;
-  // OcTree builds nodes only from its own stream format: hand it the .ot node data.
-  std::stringstream nodes;
-  for_each_node_preorder([&](const PreorderNode& n) {
-    nodes.write(reinterpret_cast<const char*>(&n.log_odds), sizeof(float));
-    nodes.put(static_cast<char>(n.child_mask));
-  });
-  tree->readData(nodes);
-  return tree;
 }
 
 }  // namespace octoray

@@ -19,8 +19,8 @@ struct Node {
 };
 
 /// Blocks of 8 sibling nodes with a mask of which siblings exist; freed blocks are reused.
-/// Blocks live in chunks of a fixed size: growing copies at most the last chunk, never
-/// the whole tree, and a small tree keeps a small last chunk.
+/// Blocks live in chunks of a fixed size: growing copies at most the first chunk, never
+/// the whole tree, and a small tree keeps a small chunk.
 struct Arena {
   static constexpr uint32_t kChunkShift = 12;  ///< 4096 blocks = 256 KiB a chunk
   static constexpr uint32_t kChunkBlocks = 1u << kChunkShift;
@@ -44,7 +44,11 @@ struct Arena {
     } else {
       block = static_cast<uint32_t>(masks.size());
       masks.push_back(0);
-      if ((block >> kChunkShift) >= chunks.size()) chunks.emplace_back().reserve(8 * 64);
+      if ((block >> kChunkShift) >= chunks.size()) {
+        // The first chunk grows with a small tree; a tree that fills one fills the next
+        // too, so later chunks are allocated whole instead of copied as they grow.
+        chunks.emplace_back().reserve(chunks.empty() ? 8 * 64 : 8 * kChunkBlocks);
+      }
       chunks.back().resize(chunks.back().size() + 8);
     }
     masks[block] = mask;
