@@ -1,5 +1,7 @@
 target_sources(octoray PRIVATE
   atomic_file.cpp
+  binary_tree_body.cpp
+  input_file.cpp
   binary_file.cpp
   graph_reader.cpp
   kitti_reader.cpp
