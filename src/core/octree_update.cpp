@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
+#include <vector>
 
 namespace octoray::detail {
 
@@ -150,7 +152,16 @@ void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bo
 
   auto run = [&](std::size_t i) { parts[i].changed = update_subtree(impl, params, parts[i].top, parts[i].updates); };
   if (parallel && parts.size() > 1) {
-    tbb::parallel_for(std::size_t{0}, parts.size(), run);
+    // The root's subtrees differ several times in size (the sensor sits at a corner shared
+    // by all 8): each thread that comes free takes the largest part not yet started, so the
+    // last to finish are the small ones. Parts are disjoint, so the order is free.
+    std::vector<std::size_t> largest_first(parts.size());
+    for (std::size_t i = 0; i < parts.size(); ++i) largest_first[i] = i;
+    std::sort(largest_first.begin(), largest_first.end(),
+              [&](std::size_t a, std::size_t b) { return parts[a].updates.size() > parts[b].updates.size(); });
+    std::atomic<std::size_t> next{0};
+    tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t) { run(largest_first[next++]); },
+                      tbb::simple_partitioner());
   } else {
     for (std::size_t i = 0; i < parts.size(); ++i) run(i);
   }
