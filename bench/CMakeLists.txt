@@ -26,3 +26,6 @@ target_link_libraries(octoray_mls_bench PRIVATE octoray_bench_data benchmark::be
 
 add_executable(octoray_query_bench query_bench.cpp)
 target_link_libraries(octoray_query_bench PRIVATE octoray_bench_data benchmark::benchmark)
+
+add_executable(octoray_bridge_bench bridge_bench.cpp)
+target_link_libraries(octoray_bridge_bench PRIVATE octoray_bench_data benchmark::benchmark)

@@ -7,6 +7,7 @@ target_sources(octoray PRIVATE
   node_update.cpp
   octree.cpp
   octree_keys.cpp
+  octomap_bridge.cpp
   octree_ops.cpp
   octree_update.cpp
   ray_cast.cpp
