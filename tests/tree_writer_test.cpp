@@ -46,6 +46,7 @@ TEST(TreeWriter, BtAndOtBytesEqualOctoMapsOnBlockyTrees) {
   for (unsigned seed = 0; seed < 40; ++seed) {
     const auto reference = blocky_tree(seed);
     const Octree tree = Octree::from_octomap(*reference);
+    EXPECT_EQ(tree.leaf_count(), reference->getNumLeafNodes()) << "seed " << seed;
     const auto bt = dir.path() / "t.bt", ot = dir.path() / "t.ot";
     write_bt(tree, bt);
     write_ot(tree, ot);

@@ -2,6 +2,7 @@ target_sources(octoray PRIVATE
   backend.cpp
   config.cpp
   key_collector.cpp
+  ray_lanes.cpp
   mapper.cpp
   octree.cpp
   octree_ops.cpp

@@ -32,13 +32,13 @@ KeyCollector::KeyCollector() : slots_(kInitialSlots, 0), slot_brick_(kInitialSlo
 void KeyCollector::clear() {
   std::fill(slots_.begin(), slots_.end(), 0);
   brick_packed_.clear();
-  bricks_.clear();
+  brick_count_ = 0;
   last_packed_ = ~uint64_t{0};
 }
 
 std::size_t KeyCollector::memory_bytes() const {
   return slots_.capacity() * sizeof(uint64_t) + slot_brick_.capacity() * sizeof(uint32_t) +
-         brick_packed_.capacity() * sizeof(uint64_t) + bricks_.capacity() * sizeof(Brick);
+         brick_packed_.capacity() * sizeof(uint64_t) + brick_chunks_.size() * kChunkBricks * sizeof(Brick);
 }
 
 uint32_t KeyCollector::find_or_insert(uint64_t packed) {
@@ -46,12 +46,14 @@ uint32_t KeyCollector::find_or_insert(uint64_t packed) {
   for (std::size_t slot = slot_of(packed, mask);; slot = (slot + 1) & mask) {
     if (slots_[slot] == packed + 1) return slot_brick_[slot];
     if (slots_[slot] == 0) {
-      const auto index = static_cast<uint32_t>(bricks_.size());
+      const auto index = static_cast<uint32_t>(brick_count_);
       slots_[slot] = packed + 1;
       slot_brick_[slot] = index;
       brick_packed_.push_back(packed);
-      bricks_.emplace_back();
-      if (2 * bricks_.size() > slots_.size()) grow();  // keep the load under one half
+      if (brick_count_ == brick_chunks_.size() * kChunkBricks)
+        brick_chunks_.push_back(std::make_unique<Brick[]>(kChunkBricks));
+      brick_ref(brick_count_++) = Brick{};  // a chunk kept from an earlier scan holds old bits
+      if (2 * brick_count_ > slots_.size()) grow();  // keep the load under one half
       return index;
     }
   }
@@ -103,11 +105,11 @@ void KeyCollector::extract_sorted(std::vector<VoxelUpdate>& out) const {
   std::iota(order.begin(), order.end(), 0u);
   std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return codes[a] < codes[b]; });
   std::size_t count = 0;
-  for (const Brick& brick : bricks_) count += brick_update_count(brick);
+  for (std::size_t i = 0; i < brick_count_; ++i) count += brick_update_count(brick(i));
   const std::size_t first = out.size();
   out.resize(first + count);
   VoxelUpdate* end = out.data() + first;
-  for (uint32_t index : order) end = emit_brick_updates(codes[index], bricks_[index], end);
+  for (uint32_t index : order) end = emit_brick_updates(codes[index], brick(index), end);
 }
 
 }  // namespace octoray::detail

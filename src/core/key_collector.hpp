@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -26,13 +27,13 @@ class KeyCollector {
   void add_free(const Key& key) { add(key, false); }
   void add_occupied(const Key& key) { add(key, true); }
 
-  /// The brick of packed brick coordinates (`packed_brick`), created empty when new. The
-  /// reference holds until the next brick is created.
-  Brick& brick_at(uint64_t packed) { return bricks_[find_or_insert(packed)]; }
+  /// The brick of packed brick coordinates (`packed_brick`), created empty when new. Bricks
+  /// never move (they live in fixed chunks): the reference holds until clear().
+  Brick& brick_at(uint64_t packed) { return brick_ref(find_or_insert(packed)); }
 
   /// Adds keys through a brick pointer of its own: a local Cursor stays in registers in a
-  /// ray walk, where the collector's members would be reloaded after every bit store. All
-  /// bricks created while a cursor is in use must come through that cursor.
+  /// ray walk, where the collector's members would be reloaded after every bit store.
+  /// Several cursors may add to one collector.
   class Cursor {
    public:
     explicit Cursor(KeyCollector& collector) : collector_(collector) {}
@@ -55,14 +56,14 @@ class KeyCollector {
 
   /// Forgets all keys, keeping the memory for the next scan.
   void clear();
-  bool empty() const { return bricks_.empty(); }
-  std::size_t brick_count() const { return bricks_.size(); }
+  bool empty() const { return brick_count_ == 0; }
+  std::size_t brick_count() const { return brick_count_; }
   std::size_t memory_bytes() const;
 
   /// Brick codes (Morton code >> 9) in insertion order, and the brick of each.
   /// Computed here: the table is keyed by packed brick coordinates, cheaper per step.
   std::vector<uint64_t> brick_codes() const;
-  const Brick& brick(std::size_t i) const { return bricks_[i]; }
+  const Brick& brick(std::size_t i) const { return brick_chunks_[i / kChunkBricks][i % kChunkBricks]; }
 
   /// Appends the sorted unique updates of all keys added since clear(); `out` grows once,
   /// by the exact count.
@@ -82,8 +83,10 @@ class KeyCollector {
       last_index_ = find_or_insert(packed);
       last_packed_ = packed;
     }
-    set_bit(occupied ? bricks_[last_index_].occupied_bits : bricks_[last_index_].free_bits, key);
+    Brick& brick = brick_ref(last_index_);
+    set_bit(occupied ? brick.occupied_bits : brick.free_bits, key);
   }
+  Brick& brick_ref(std::size_t i) { return brick_chunks_[i / kChunkBricks][i % kChunkBricks]; }
   uint32_t find_or_insert(uint64_t packed);
   void grow();
 
@@ -93,7 +96,9 @@ class KeyCollector {
   std::vector<uint64_t> slots_;  ///< packed brick coordinates + 1 (0 = empty)
   std::vector<uint32_t> slot_brick_;
   std::vector<uint64_t> brick_packed_;
-  std::vector<Brick> bricks_;
+  static constexpr std::size_t kChunkBricks = 1024;  ///< 128 KiB a chunk
+  std::vector<std::unique_ptr<Brick[]>> brick_chunks_;  ///< kept by clear(), for the next scan
+  std::size_t brick_count_ = 0;
   uint64_t last_packed_ = ~uint64_t{0};
   uint32_t last_index_ = 0;
 };

@@ -154,9 +154,10 @@ std::size_t Octree::node_count() const {
 }
 
 std::size_t Octree::leaf_count() const {
-  std::size_t count = 0;
-  for_each_node_preorder([&](const PreorderNode& n) { count += n.child_mask == 0; });
-  return count;
+  // Each block in use holds the children of one inner node: no walk over the nodes.
+  std::size_t inner = 0;
+  for (const auto& arena : impl_->arenas) inner += arena.masks.size() - arena.free_blocks.size();
+  return node_count() - inner;
 }
 
 std::size_t Octree::memory_bytes() const {

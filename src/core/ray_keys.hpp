@@ -39,79 +39,118 @@ inline double octomap_norm(const Eigen::Vector3f& v) {
   return std::sqrt(static_cast<double>(squared));
 }
 
+/// computeRayKeys at the top of its loop: the voxel it is in, where it stops, and the
+/// Amanatides-Woo state. Walks of several rays can run side by side (ray_lanes.hpp), each
+/// doing this arithmetic.
+struct RayWalk {
+  uint16_t key[3];     ///< the current voxel; the origin's before the first step
+  uint16_t target[3];  ///< the end voxel, never emitted
+  int step[3];
+  double t_max[3];
+  double t_delta[3];
+  float length;
+};
+
+enum class RayStart { dropped, empty, walk };
+
+/// computeRayKeys up to its loop: `dropped` when the origin or the end lies outside the
+/// key range (OctoMap then drops the whole ray), `empty` when both share a voxel, else the
+/// walk, whose origin voxel is the ray's first free key.
+[[gnu::always_inline]] inline RayStart start_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
+                                                 const TraversalParams& tp, RayWalk& walk) {
+  const auto key_origin = point_to_key(origin, tp.inverse_resolution);
+  const auto key_end = point_to_key(end, tp.inverse_resolution);
+  if (!key_origin || !key_end) return RayStart::dropped;
+  if (*key_origin == *key_end) return RayStart::empty;
+
+  Eigen::Vector3f direction = end - origin;
+  walk.length = static_cast<float>(octomap_norm(direction));
+  direction /= walk.length;
+
+  walk.key[0] = key_origin->x, walk.key[1] = key_origin->y, walk.key[2] = key_origin->z;
+  walk.target[0] = key_end->x, walk.target[1] = key_end->y, walk.target[2] = key_end->z;
+  for (int i = 0; i < 3; ++i) {
+    walk.step[i] = direction[i] > 0.0f ? 1 : (direction[i] < 0.0f ? -1 : 0);
+    if (walk.step[i] != 0) {
+      double voxel_border = key_to_coord(walk.key[i], tp.resolution_m);
+      voxel_border += static_cast<float>(walk.step[i] * tp.resolution_m * 0.5);
+      walk.t_max[i] = (voxel_border - origin[i]) / direction[i];
+      walk.t_delta[i] = tp.resolution_m / std::fabs(direction[i]);
+    } else {
+      walk.t_max[i] = std::numeric_limits<double>::max();
+      walk.t_delta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  return RayStart::walk;
+}
+
+/// computeRayKeys' loop: `emit_free(key)` for each voxel after the origin's.
+template <class EmitFree>
+[[gnu::always_inline]] inline void walk_ray(const RayWalk& walk, EmitFree&& emit_free) {
+  // The walk in scalars: an array indexed by `dim` would go through memory every step.
+  uint16_t x = walk.key[0], y = walk.key[1], z = walk.key[2];
+  double t_x = walk.t_max[0], t_y = walk.t_max[1], t_z = walk.t_max[2];
+  while (true) {
+    if (t_x < t_y && t_x < t_z) {
+      x = static_cast<uint16_t>(x + walk.step[0]);
+      t_x += walk.t_delta[0];
+    } else if (!(t_x < t_y) && t_y < t_z) {
+      y = static_cast<uint16_t>(y + walk.step[1]);
+      t_y += walk.t_delta[1];
+    } else {
+      z = static_cast<uint16_t>(z + walk.step[2]);
+      t_z += walk.t_delta[2];
+    }
+    if (x == walk.target[0] && y == walk.target[1] && z == walk.target[2]) return;
+    // Rounding can carry the walk past the end voxel: stop once beyond the ray's length.
+    if (std::min(std::min(t_x, t_y), t_z) > walk.length) return;
+    emit_free(Key{x, y, z});
+  }
+}
+
 /// Calls `emit_free(key)` for each free key of the ray, origin voxel first; false when the
 /// origin or the end lies outside the key range (OctoMap then drops the whole ray).
 /// Always inlined (as trace_point): the emitters' state then stays in registers.
 template <class EmitFree>
 [[gnu::always_inline]] inline bool compute_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
-                      const TraversalParams& tp, EmitFree&& emit_free) {
-  const auto key_origin = point_to_key(origin, tp.inverse_resolution);
-  const auto key_end = point_to_key(end, tp.inverse_resolution);
-  if (!key_origin || !key_end) return false;
-  if (*key_origin == *key_end) return true;
-  emit_free(*key_origin);
-
-  Eigen::Vector3f direction = end - origin;
-  const float length = static_cast<float>(octomap_norm(direction));
-  direction /= length;
-
-  int step[3];
-  double t_max[3];
-  double t_delta[3];
-  uint16_t current[3] = {key_origin->x, key_origin->y, key_origin->z};
-  const uint16_t target[3] = {key_end->x, key_end->y, key_end->z};
-  for (int i = 0; i < 3; ++i) {
-    step[i] = direction[i] > 0.0f ? 1 : (direction[i] < 0.0f ? -1 : 0);
-    if (step[i] != 0) {
-      double voxel_border = key_to_coord(current[i], tp.resolution_m);
-      voxel_border += static_cast<float>(step[i] * tp.resolution_m * 0.5);
-      t_max[i] = (voxel_border - origin[i]) / direction[i];
-      t_delta[i] = tp.resolution_m / std::fabs(direction[i]);
-    } else {
-      t_max[i] = std::numeric_limits<double>::max();
-      t_delta[i] = std::numeric_limits<double>::max();
-    }
-  }
-
-  // The walk in scalars: an array indexed by `dim` would go through memory every step.
-  uint16_t x = current[0], y = current[1], z = current[2];
-  double t_x = t_max[0], t_y = t_max[1], t_z = t_max[2];
-  while (true) {
-    if (t_x < t_y && t_x < t_z) {
-      x = static_cast<uint16_t>(x + step[0]);
-      t_x += t_delta[0];
-    } else if (!(t_x < t_y) && t_y < t_z) {
-      y = static_cast<uint16_t>(y + step[1]);
-      t_y += t_delta[1];
-    } else {
-      z = static_cast<uint16_t>(z + step[2]);
-      t_z += t_delta[2];
-    }
-    if (x == target[0] && y == target[1] && z == target[2]) return true;
-    // Rounding can carry the walk past the end voxel: stop once beyond the ray's length.
-    if (std::min(std::min(t_x, t_y), t_z) > length) return true;
-    emit_free(Key{x, y, z});
-  }
+                                                    const TraversalParams& tp, EmitFree&& emit_free) {
+  RayWalk walk;
+  const RayStart start = start_ray(origin, end, tp, walk);
+  if (start != RayStart::walk) return start == RayStart::empty;
+  emit_free(Key{walk.key[0], walk.key[1], walk.key[2]});
+  walk_ray(walk, emit_free);
+  return true;
 }
 
 /// What one point of a scan contributes, as OccupancyOcTreeBase::computeUpdate.
 enum class RayResult { traced, dropped };
 
-template <class EmitFree, class EmitOccupied>
-[[gnu::always_inline]] inline RayResult trace_point(const Eigen::Vector3f& origin, const Eigen::Vector3f& point,
-                      const TraversalParams& tp, EmitFree&& emit_free, EmitOccupied&& emit_occupied) {
+/// Where a point's ray ends: at the point, whose voxel is then occupied, or cut at the
+/// max range, where nothing is occupied.
+struct RayEnd {
+  Eigen::Vector3f end;
+  bool hit;
+};
+
+inline RayEnd ray_end(const Eigen::Vector3f& origin, const Eigen::Vector3f& point, const TraversalParams& tp) {
   const Eigen::Vector3f offset = point - origin;
-  if (tp.max_range_m < 0.0 || octomap_norm(offset) <= tp.max_range_m) {
-    const bool traced = compute_ray_keys(origin, point, tp, emit_free);
-    if (const auto key = point_to_key(point, tp.inverse_resolution)) emit_occupied(*key);
-    return traced ? RayResult::traced : RayResult::dropped;
-  }
+  if (tp.max_range_m < 0.0 || octomap_norm(offset) <= tp.max_range_m) return {point, true};
   // Vector3::normalized(): divide by the float-cast double norm.
   Eigen::Vector3f direction = offset;
   const double norm = octomap_norm(offset);
   if (norm > 0) direction /= static_cast<float>(norm);
-  const Eigen::Vector3f new_end = origin + direction * static_cast<float>(tp.max_range_m);
-  return compute_ray_keys(origin, new_end, tp, emit_free) ? RayResult::traced : RayResult::dropped;
+  return {origin + direction * static_cast<float>(tp.max_range_m), false};
+}
+
+template <class EmitFree, class EmitOccupied>
+[[gnu::always_inline]] inline RayResult trace_point(const Eigen::Vector3f& origin, const Eigen::Vector3f& point,
+                                                    const TraversalParams& tp, EmitFree&& emit_free,
+                                                    EmitOccupied&& emit_occupied) {
+  const RayEnd ray = ray_end(origin, point, tp);
+  const bool traced = compute_ray_keys(origin, ray.end, tp, emit_free);
+  if (ray.hit)
+    if (const auto key = point_to_key(point, tp.inverse_resolution)) emit_occupied(*key);
+  return traced ? RayResult::traced : RayResult::dropped;
 }
 
 }  // namespace octoray::detail

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // TBB sibling of the serial stage: each thread traces a contiguous run of points into
-// its own KeyCollector; the bricks of all threads are then merged in Morton order. All of
+// its own KeyCollector, four rays at a time in AVX2 lanes where the CPU has them; the
+// bricks of all threads are then merged in Morton order. All of
 // it runs in the stage's own task arena, so its thread count leaves other work alone.
 #include "tbb/tbb_stage.hpp"
 
 #include "core/key_collector.hpp"
-#include "core/trace_points.hpp"
+#include "core/ray_lanes.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -54,8 +55,8 @@ class TbbStage final : public UpdateStage {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 2048), [&](const auto& range) {
       ThreadState& state = states_.local();
       state.used = true;
-      trace_points(scan.origin_world, std::span(points).subspan(range.begin(), range.size()), params_,
-                   state.collector, state.counters);
+      trace_points_in_lanes(scan.origin_world, std::span(points).subspan(range.begin(), range.size()), params_,
+                            state.collector, state.counters);
     });
   }
 

@@ -1,0 +1,189 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Why lanes: one ray's walk chooses its axis by a data-dependent branch that mispredicts
+// often, and its steps form one chain of dependent double additions. Four rays in one
+// AVX2 register each take their step every iteration, the axis chosen by masks instead of
+// branches. A key is kept as 16-bit fields x, y, z of a 64-bit lane, so a 16-bit add wraps
+// exactly as the specification's uint16_t arithmetic. A lane whose ray ends takes the next
+// point; points, rays, drops and steps are counted as in trace_points.
+#include "core/ray_lanes.hpp"
+
+#include "core/trace_points.hpp"
+
+#include <immintrin.h>
+
+#include <array>
+#include <cstdint>
+
+namespace octoray::detail {
+
+namespace {
+
+constexpr int kLanes = 4;
+
+/// The lanes' state in memory, where a ray is loaded into a lane.
+struct alignas(32) LaneState {
+  double t[3][kLanes];
+  double delta[3][kLanes];
+  double length[kLanes];
+  uint64_t key[kLanes];
+  uint64_t target[kLanes];
+  uint64_t step[3][kLanes];  ///< the axis's step (+1, -1 or 0) as a 16-bit field at the axis's place
+  uint64_t active[kLanes];   ///< all ones while the lane walks a ray
+};
+
+uint64_t pack_key(const uint16_t key[3]) {
+  return uint64_t{key[0]} | (uint64_t{key[1]} << 16) | (uint64_t{key[2]} << 32);
+}
+
+Key unpack_key(uint64_t packed) {
+  return Key{static_cast<uint16_t>(packed), static_cast<uint16_t>(packed >> 16), static_cast<uint16_t>(packed >> 32)};
+}
+
+/// Feeds points to lanes: the scalar part of trace_points for each point, up to the walk.
+class PointFeed {
+ public:
+  PointFeed(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points, const TraversalParams& params,
+            RayCounters& run)
+      : origin_(origin), points_(points), params_(params), run_(run) {}
+
+  /// Loads the next ray that has a walk into `lane`, emitting its origin voxel and occupied
+  /// endpoint through `cursor`; false when the points are used up.
+  bool load(LaneState& state, int lane, KeyCollector::Cursor& cursor) {
+    while (next_ < points_.size()) {
+      const Eigen::Vector3f& point = points_[next_++];
+      if (!is_finite(point)) {
+        ++run_.non_finite_points;
+        continue;
+      }
+      ++run_.rays;
+      const RayEnd ray = ray_end(origin_, point, params_);
+      RayWalk walk;
+      const RayStart start = start_ray(origin_, ray.end, params_, walk);
+      if (start == RayStart::dropped) ++run_.dropped_rays;
+      if (ray.hit)
+        if (const auto key = point_to_key(point, params_.inverse_resolution)) cursor.add_occupied(*key);
+      if (start != RayStart::walk) continue;
+      cursor.add_free(Key{walk.key[0], walk.key[1], walk.key[2]});
+      ++run_.ray_steps;
+      for (int axis = 0; axis < 3; ++axis) {
+        state.t[axis][lane] = walk.t_max[axis];
+        state.delta[axis][lane] = walk.t_delta[axis];
+        state.step[axis][lane] = uint64_t{static_cast<uint16_t>(walk.step[axis])} << (16 * axis);
+      }
+      state.length[lane] = walk.length;
+      state.key[lane] = pack_key(walk.key);
+      state.target[lane] = pack_key(walk.target);
+      state.active[lane] = ~uint64_t{0};
+      return true;
+    }
+    state.active[lane] = 0;
+    return false;
+  }
+
+ private:
+  const Eigen::Vector3f& origin_;
+  std::span<const Eigen::Vector3f> points_;
+  const TraversalParams& params_;
+  RayCounters& run_;
+  std::size_t next_ = 0;
+};
+
+/// The lanes in registers.
+struct Lanes {
+  __m256d t_x, t_y, t_z, d_x, d_y, d_z, length;
+  __m256i key, target, active, s_x, s_y, s_z;
+};
+
+[[gnu::target("avx2")]] inline void load_lanes(Lanes& v, const LaneState& m) {
+  v.t_x = _mm256_load_pd(m.t[0]), v.t_y = _mm256_load_pd(m.t[1]), v.t_z = _mm256_load_pd(m.t[2]);
+  v.d_x = _mm256_load_pd(m.delta[0]), v.d_y = _mm256_load_pd(m.delta[1]), v.d_z = _mm256_load_pd(m.delta[2]);
+  v.length = _mm256_load_pd(m.length);
+  const auto* key = reinterpret_cast<const __m256i*>(m.key);
+  const auto* target = reinterpret_cast<const __m256i*>(m.target);
+  const auto* active = reinterpret_cast<const __m256i*>(m.active);
+  v.key = _mm256_load_si256(key), v.target = _mm256_load_si256(target), v.active = _mm256_load_si256(active);
+  v.s_x = _mm256_load_si256(reinterpret_cast<const __m256i*>(m.step[0]));
+  v.s_y = _mm256_load_si256(reinterpret_cast<const __m256i*>(m.step[1]));
+  v.s_z = _mm256_load_si256(reinterpret_cast<const __m256i*>(m.step[2]));
+}
+
+[[gnu::target("avx2")]] inline void store_lanes(const Lanes& v, LaneState& m) {
+  _mm256_store_pd(m.t[0], v.t_x), _mm256_store_pd(m.t[1], v.t_y), _mm256_store_pd(m.t[2], v.t_z);
+  _mm256_store_pd(m.delta[0], v.d_x), _mm256_store_pd(m.delta[1], v.d_y), _mm256_store_pd(m.delta[2], v.d_z);
+  _mm256_store_pd(m.length, v.length);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.key), v.key);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.target), v.target);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.active), v.active);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.step[0]), v.s_x);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.step[1]), v.s_y);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.step[2]), v.s_z);
+}
+
+[[gnu::target("avx2")]] void trace_avx2(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
+                                        const TraversalParams& params, KeyCollector& collector,
+                                        RayCounters& counters) {
+  RayCounters run;
+  PointFeed feed(origin, points, params, run);
+  std::array<KeyCollector::Cursor, kLanes> cursors{KeyCollector::Cursor(collector), KeyCollector::Cursor(collector),
+                                                   KeyCollector::Cursor(collector), KeyCollector::Cursor(collector)};
+  LaneState state{};
+  for (int lane = 0; lane < kLanes; ++lane) feed.load(state, lane, cursors[lane]);
+  Lanes v;
+  load_lanes(v, state);
+  const __m256d all_ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  alignas(32) uint64_t keys[kLanes];
+
+  while (!_mm256_testz_si256(v.active, v.active)) {
+    // walk_ray's step: x when t_x < t_y && t_x < t_z, else y when !(t_x < t_y) && t_y < t_z, else z.
+    const __m256d x_lt_y = _mm256_cmp_pd(v.t_x, v.t_y, _CMP_LT_OQ);
+    const __m256d x_lt_z = _mm256_cmp_pd(v.t_x, v.t_z, _CMP_LT_OQ);
+    const __m256d y_lt_z = _mm256_cmp_pd(v.t_y, v.t_z, _CMP_LT_OQ);
+    const __m256d on_x = _mm256_and_pd(x_lt_y, x_lt_z);
+    const __m256d on_y = _mm256_andnot_pd(x_lt_y, y_lt_z);
+    const __m256d on_z = _mm256_andnot_pd(_mm256_or_pd(on_x, on_y), all_ones);
+    // Adding +0.0 leaves the other axes' t as they are (t is never NaN).
+    v.t_x = _mm256_add_pd(v.t_x, _mm256_and_pd(on_x, v.d_x));
+    v.t_y = _mm256_add_pd(v.t_y, _mm256_and_pd(on_y, v.d_y));
+    v.t_z = _mm256_add_pd(v.t_z, _mm256_and_pd(on_z, v.d_z));
+    const __m256i step_x = _mm256_and_si256(_mm256_castpd_si256(on_x), v.s_x);
+    const __m256i step_y = _mm256_and_si256(_mm256_castpd_si256(on_y), v.s_y);
+    const __m256i step_z = _mm256_and_si256(_mm256_castpd_si256(on_z), v.s_z);
+    v.key = _mm256_add_epi16(v.key, _mm256_or_si256(_mm256_or_si256(step_x, step_y), step_z));
+
+    const __m256i at_target = _mm256_cmpeq_epi64(v.key, v.target);
+    const __m256d t_min = _mm256_min_pd(_mm256_min_pd(v.t_x, v.t_y), v.t_z);
+    const __m256d beyond = _mm256_cmp_pd(t_min, v.length, _CMP_GT_OQ);
+    const __m256i done = _mm256_or_si256(at_target, _mm256_castpd_si256(beyond));
+    const int emitting = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_andnot_si256(done, v.active)));
+    const int ending = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_and_si256(done, v.active)));
+
+    if (emitting != 0) {
+      _mm256_store_si256(reinterpret_cast<__m256i*>(keys), v.key);
+      for (int lane = 0; lane < kLanes; ++lane)
+        if ((emitting >> lane) & 1) cursors[lane].add_free(unpack_key(keys[lane]));
+      run.ray_steps += static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(emitting)));
+    }
+    if (ending != 0) {
+      store_lanes(v, state);
+      for (int lane = 0; lane < kLanes; ++lane)
+        if ((ending >> lane) & 1) feed.load(state, lane, cursors[lane]);
+      load_lanes(v, state);
+    }
+  }
+  counters += run;
+}
+
+}  // namespace
+
+bool ray_lanes_available() {
+  static const bool available = __builtin_cpu_supports("avx2");
+  return available;
+}
+
+void trace_points_in_lanes(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
+                           const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
+  if (ray_lanes_available()) trace_avx2(origin, points, params, collector, counters);
+  else trace_points(origin, points, params, collector, counters);
+}
+
+}  // namespace octoray::detail

@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Stage 1 with four rays walked side by side in AVX2 lanes. Each lane does the serial
+// specification's arithmetic (start_ray, then walk_ray's steps in the same double
+// operations), so every ray gives the same keys; only the order in which keys of different
+// rays reach the collector changes, and the collector's sets do not depend on it.
+#pragma once
+
+#include "core/key_collector.hpp"
+#include "core/update_stage.hpp"
+
+#include <span>
+
+namespace octoray::detail {
+
+/// Whether this CPU runs the AVX2 walk (otherwise trace_points_in_lanes runs trace_points).
+bool ray_lanes_available();
+
+/// trace_points, the same keys and counters, with the rays' walks in AVX2 lanes when the
+/// CPU has them.
+void trace_points_in_lanes(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
+                           const TraversalParams& params, KeyCollector& collector, RayCounters& counters);
+
+}  // namespace octoray::detail
