@@ -5,6 +5,7 @@ target_sources(octoray PRIVATE
   ray_lanes.cpp
   mapper.cpp
   octree.cpp
+  octomap_bridge.cpp
   octree_ops.cpp
   octree_update.cpp
   serial_stage.cpp
