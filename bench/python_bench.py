@@ -41,7 +41,7 @@ def python_insert_s(scans, backend, threads, resolution_m):
 
 
 def cpp_insert_s(bench_binary, case):
-    result = subprocess.run([bench_binary, f"--benchmark_filter=BM_OctorayInsert/{case}$",
+    result = subprocess.run([bench_binary, f"--benchmark_filter=BM_OctorayInsert/{case}/",
                              "--benchmark_format=json"], check=True, capture_output=True, text=True)
     (run,) = json.loads(result.stdout)["benchmarks"]
     assert run["time_unit"] == "ms"
