@@ -2,7 +2,7 @@
 # The `octoray` Python module: the library linked in statically, numpy arrays in and out.
 pybind11_add_module(octoray_python MODULE
   src/module.cpp src/arrays.cpp src/leaf_columns.cpp src/mapper_bindings.cpp src/tree_bindings.cpp
-  src/scan_bindings.cpp src/mls_bindings.cpp)
+  src/scan_bindings.cpp src/mls_bindings.cpp src/elevation_bindings.cpp)
 # Built as build/python/octoray.cpython-*.so: PYTHONPATH=build/python imports it.
 set_target_properties(octoray_python PROPERTIES OUTPUT_NAME octoray
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

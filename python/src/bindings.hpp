@@ -49,5 +49,6 @@ void bind_mapper(py::module_& module);
 void bind_tree(py::module_& module);
 void bind_scans(py::module_& module);
 void bind_mls(py::module_& module);
+void bind_elevation(py::module_& module);
 
 }  // namespace octoray::python

@@ -14,4 +14,5 @@ MlsMap builds multi-level surface maps and their elevation layers.)";
   octoray::python::bind_tree(module);
   octoray::python::bind_scans(module);
   octoray::python::bind_mls(module);
+  octoray::python::bind_elevation(module);
 }

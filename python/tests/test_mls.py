@@ -66,3 +66,26 @@ def test_window_and_errors(ouster_mls):
         ouster_mls.insert(np.zeros((5, 3), np.int8), (0, 0, 0))
     assert ouster_mls.patch_count == before
     assert ouster_mls.patches(1e6, 1e6).shape == (0, 3)
+
+
+def test_elevation_map_layers(ouster_scans):
+    elevation = octoray.ElevationMap(resolution=RESOLUTION_M, max_range=MAX_RANGE_M)
+    assert elevation.layers()["elevation"].shape == (0, 0)
+    for origin, points in ouster_scans:
+        elevation.insert(points, origin)
+    layers = elevation.layers()
+    known = ~np.isnan(layers["elevation"])
+    assert known.sum() == elevation.cell_count > 0
+    np.testing.assert_array_equal(known, ~np.isnan(layers["variance"]))
+    assert np.all(layers["variance"][known] > 0)
+    x_min, x_max, y_min, y_max = layers["extent"]
+    assert layers["elevation"].shape == (round((y_max - y_min) / RESOLUTION_M), round((x_max - x_min) / RESOLUTION_M))
+    # The same measurements reach the same cells of an MLS map over the same window.
+    mls = octoray.MlsMap(resolution=RESOLUTION_M, max_range=MAX_RANGE_M)
+    for origin, points in ouster_scans:
+        mls.insert(points, origin)
+    mls_layers = mls.layers(min_xy=(x_min + 0.01, y_min + 0.01), max_xy=(x_max - 0.01, y_max - 0.01))
+    assert mls_layers["elevation"].shape == layers["elevation"].shape
+    np.testing.assert_array_equal(np.isnan(mls_layers["elevation"]), ~known)
+    with pytest.raises(ValueError, match="origin"):
+        elevation.insert(np.zeros((2, 3), np.float32), (np.inf, 0, 0))
