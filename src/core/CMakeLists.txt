@@ -3,6 +3,7 @@ target_sources(octoray PRIVATE
   config.cpp
   key_collector.cpp
   leaf_range.cpp
+  ray_lanes.cpp
   mapper.cpp
   node_update.cpp
   octree.cpp
