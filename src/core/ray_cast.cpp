@@ -2,7 +2,7 @@
 // OcTree::castRay step for step (its own DDA, which differs from computeRayKeys in the
 // half-voxel offset), with each voxel looked up from the deepest node it shares with the
 // previous voxel instead of from the root; and batches of rays in parallel.
-#include "core/ray_walk.hpp"
+#include "core/cast_walk.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -15,10 +15,10 @@ namespace octoray {
 namespace {
 
 using detail::PathSearch;
-using detail::RayWalk;
+using detail::CastWalk;
 
 /// Runs a started walk to its end, one lookup at a time.
-void finish_walk(RayWalk& walk, PathSearch& search) {
+void finish_walk(CastWalk& walk, PathSearch& search) {
   while (walk.step(search)) {
     PathSearch::Found found;
     while ((found = search.descend()) == PathSearch::Found::pending) {
@@ -35,7 +35,7 @@ void cast_interleaved(const Octree& tree, std::span<const Ray> rays, std::size_t
   const detail::OctreeStorage& impl = detail::OctreeAccess::storage(tree);
   struct Lane {
     PathSearch search;
-    RayWalk walk;
+    CastWalk walk;
     std::size_t ray = 0;
     bool active = false;
   };
@@ -58,7 +58,7 @@ void cast_interleaved(const Octree& tree, std::span<const Ray> rays, std::size_t
   };
   int active = 0;
   for (auto& lane : lanes) {
-    lane.emplace(Lane{PathSearch(impl), RayWalk{}, 0, false});
+    lane.emplace(Lane{PathSearch(impl), CastWalk{}, 0, false});
     launch(*lane);
     active += lane->active;
   }
@@ -81,7 +81,7 @@ void cast_interleaved(const Octree& tree, std::span<const Ray> rays, std::size_t
 RayHit Octree::cast_ray(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& direction, bool ignore_unknown,
                         double max_range_m) const {
   PathSearch search(*impl_);
-  RayWalk walk;
+  CastWalk walk;
   if (walk.start(resolution_m_, params_.occupied, origin_m, direction, ignore_unknown, max_range_m, search))
     finish_walk(walk, search);
   return walk.result();

@@ -85,7 +85,7 @@ class PathSearch {
 /// castRay's walk after its origin: its DDA (which adds the half-voxel offset in double,
 /// where computeRayKeys rounds it to float), the key-range edge, the max range and the
 /// answer for each voxel looked up.
-class RayWalk {
+class CastWalk {
  public:
   /// The castRay of one ray up to its first step; false when that already answers
   /// (result()). `search` looks up the origin (it may keep a previous walk's path).
