@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The copy between octoray::Octree and octomap::OcTree, both ways, on the Ouster map at
 // 0.1 m / 30 m (built once by the Mapper). OctoMap's own deep copy of the same tree, in
-// the same binary, is the baseline: the cost of allocating that many OctoMap nodes.
+// the same binary, is a reference: the cost of allocating that many OctoMap nodes.
 #include "bench_data.hpp"
 
 #include <octoray/mapper.hpp>
@@ -14,6 +14,7 @@
 #include <malloc.h>
 
 #include <memory>
+#include <sstream>
 
 namespace octoray::bench {
 namespace {
@@ -57,8 +58,21 @@ void BM_ToOctomap(benchmark::State& state) {
   set_counters(state);
 }
 
+// The map as OctoMap's own .ot reader builds it (nodes allocated in pre-order), the same
+// in every build of this benchmark, whatever to_octomap does.
+std::unique_ptr<octomap::OcTree> read_by_octomap(const Octree& tree) {
+  std::stringstream nodes;
+  tree.for_each_node_preorder([&](const PreorderNode& n) {
+    nodes.write(reinterpret_cast<const char*>(&n.log_odds), sizeof(float));
+    nodes.put(static_cast<char>(n.child_mask));
+  });
+  auto source = std::make_unique<octomap::OcTree>(tree.resolution_m());
+  source->readData(nodes);
+  return source;
+}
+
 void BM_FromOctomap(benchmark::State& state) {
-  const std::unique_ptr<octomap::OcTree> source = ouster_map().to_octomap();
+  const std::unique_ptr<octomap::OcTree> source = read_by_octomap(ouster_map());
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     Octree copy(kResolution, LogOddsParams{});
@@ -73,7 +87,7 @@ void BM_FromOctomap(benchmark::State& state) {
 }
 
 void BM_OctoMapCopy(benchmark::State& state) {
-  const std::unique_ptr<octomap::OcTree> source = ouster_map().to_octomap();
+  const std::unique_ptr<octomap::OcTree> source = read_by_octomap(ouster_map());
   for (auto _ : state) {
     auto copy = std::make_unique<octomap::OcTree>(*source);
     benchmark::DoNotOptimize(copy->size());
