@@ -15,10 +15,12 @@ namespace octoray::detail {
 
 struct CellGroups {
   std::vector<TileKey> tile_keys;      ///< touched tiles, in order of first appearance
-  std::vector<uint32_t> tile_begin;    ///< tile t owns order[tile_begin[t], tile_begin[t+1])
-  std::vector<uint32_t> order;         ///< measurement indices, scan order kept per tile
-  std::vector<uint16_t> local;         ///< local cell of each measurement (kNoCell: skipped)
-  static constexpr uint16_t kNoCell = 0xFFFF;
+  std::vector<uint32_t> tile_begin;    ///< tile t owns ordered[tile_begin[t], tile_begin[t+1])
+  /// Copies of the usable measurements grouped by tile, scan order kept per tile, and the
+  /// local cell of each: a tile's update then reads its measurements from one short run of
+  /// memory instead of from all over the scan.
+  std::vector<Measurement> ordered;
+  std::vector<uint16_t> ordered_local;
 };
 
 /// Groups the usable measurements (see patch_update.hpp) by tile; counting sort, O(n).
@@ -26,45 +28,38 @@ CellGroups group_by_tile(std::span<const Measurement> measurements, double inver
 
 inline constexpr uint32_t kSortBelow = 256;
 
-/// Calls visit(local, indices) for each cell of tile `tile` that has measurements, cells
-/// in local order, indices in scan order. `scratch` is reused between calls.
+/// Calls visit(local, measurements) for each cell of tile `tile` that has measurements,
+/// cells in local order, measurements in scan order. `scratch` is reused between calls.
 template <class Visit>
-void for_each_cell_group(const CellGroups& groups, std::size_t tile, std::vector<uint32_t>& scratch,
+void for_each_cell_group(const CellGroups& groups, std::size_t tile, std::vector<Measurement>& scratch,
                          Visit&& visit) {
   const uint32_t begin = groups.tile_begin[tile], end = groups.tile_begin[tile + 1];
-  if (end - begin < kSortBelow) {
-    // Few measurements: sorting (cell, index) beats passes over all cells of the tile.
-    // Indices are unique, so the unstable sort keeps scan order within a cell.
+  const uint32_t n = end - begin;
+  scratch.resize(n);
+  if (n < kSortBelow) {
+    // Few measurements: sorting (cell, position) beats passes over all cells of the tile.
+    // Positions are unique, so the unstable sort keeps scan order within a cell.
     std::array<uint64_t, kSortBelow> keys;
-    const uint32_t n = end - begin;
-    for (uint32_t i = 0; i < n; ++i) {
-      const uint32_t index = groups.order[begin + i];
-      keys[i] = (uint64_t{groups.local[index]} << 32) | index;
-    }
+    for (uint32_t i = 0; i < n; ++i) keys[i] = (uint64_t{groups.ordered_local[begin + i]} << 32) | i;
     std::sort(keys.begin(), keys.begin() + n);
-    scratch.resize(n);
-    for (uint32_t i = 0; i < n; ++i) scratch[i] = static_cast<uint32_t>(keys[i]);
+    for (uint32_t i = 0; i < n; ++i) scratch[i] = groups.ordered[begin + static_cast<uint32_t>(keys[i])];
     for (uint32_t i = 0; i < n;) {
       uint32_t j = i + 1;
       while (j < n && (keys[j] >> 32) == (keys[i] >> 32)) ++j;
-      visit(static_cast<uint32_t>(keys[i] >> 32), std::span<const uint32_t>(scratch.data() + i, j - i));
+      visit(static_cast<uint32_t>(keys[i] >> 32), std::span<const Measurement>(scratch.data() + i, j - i));
       i = j;
     }
     return;
   }
   std::array<uint32_t, kTileCells + 1> start{};
-  for (uint32_t i = begin; i < end; ++i) ++start[groups.local[groups.order[i]] + 1];
+  for (uint32_t i = begin; i < end; ++i) ++start[groups.ordered_local[i] + 1];
   for (int c = 0; c < kTileCells; ++c) start[c + 1] += start[c];
   std::array<uint32_t, kTileCells> fill;
   std::copy(start.begin(), start.end() - 1, fill.begin());
-  scratch.resize(end - begin);
-  for (uint32_t i = begin; i < end; ++i) {
-    const uint32_t index = groups.order[i];
-    scratch[fill[groups.local[index]]++] = index;
-  }
+  for (uint32_t i = begin; i < end; ++i) scratch[fill[groups.ordered_local[i]]++] = groups.ordered[i];
   for (uint32_t c = 0; c < kTileCells; ++c) {
     if (start[c] == start[c + 1]) continue;
-    visit(c, std::span<const uint32_t>(scratch.data() + start[c], start[c + 1] - start[c]));
+    visit(c, std::span<const Measurement>(scratch.data() + start[c], start[c + 1] - start[c]));
   }
 }
 

@@ -54,10 +54,10 @@ void ElevationMap::insert(std::span<const Measurement> measurements, MlsBackend 
   std::vector<ElevationTile*> tiles;
   for (const detail::TileKey key : groups.tile_keys) tiles.push_back(&grid_->tiles.get_or_create(key));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const auto& range) {
-    std::vector<uint32_t> scratch;
+    std::vector<Measurement> scratch;
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
-      detail::for_each_cell_group(groups, t, scratch, [&](uint32_t local, std::span<const uint32_t> indices) {
-        for (const uint32_t i : indices) fuse(tiles[t]->cells[local], measurements[i]);
+      detail::for_each_cell_group(groups, t, scratch, [&](uint32_t local, std::span<const Measurement> cell) {
+        for (const Measurement& m : cell) fuse(tiles[t]->cells[local], m);
       });
     }
   });

@@ -76,14 +76,13 @@ void MlsMap::insert(std::span<const Measurement> measurements, MlsBackend backen
   tiles.reserve(groups.tile_keys.size());
   for (const detail::TileKey key : groups.tile_keys) tiles.push_back(&grid_->tiles.get_or_create(key));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const auto& range) {
-    std::vector<uint32_t> scratch;
+    std::vector<Measurement> scratch;
     std::vector<Patch> cell_patches;
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
-      detail::for_each_cell_group(groups, t, scratch, [&](uint32_t local, std::span<const uint32_t> indices) {
+      detail::for_each_cell_group(groups, t, scratch, [&](uint32_t local, std::span<const Measurement> cell) {
         const auto current = tiles[t]->get(local);
         cell_patches.assign(current.begin(), current.end());
-        for (const uint32_t i : indices)
-          detail::update_cell(cell_patches, measurements[i].z_m, measurements[i].variance_m2, rules);
+        for (const Measurement& m : cell) detail::update_cell(cell_patches, m.z_m, m.variance_m2, rules);
         tiles[t]->set(local, cell_patches);
       });
     }
@@ -97,13 +96,13 @@ MlsMap MlsMap::from_cloud(std::span<const Measurement> measurements, const MlsCo
   std::vector<detail::PatchTile*> tiles;
   for (const detail::TileKey key : groups.tile_keys) tiles.push_back(&map.grid_->tiles.get_or_create(key));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const auto& range) {
-    std::vector<uint32_t> scratch;
+    std::vector<Measurement> scratch;
     std::vector<std::pair<float, float>> heights;
     std::vector<Patch> cell_patches;
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
-      detail::for_each_cell_group(groups, t, scratch, [&](uint32_t local, std::span<const uint32_t> indices) {
+      detail::for_each_cell_group(groups, t, scratch, [&](uint32_t local, std::span<const Measurement> cell) {
         heights.clear();
-        for (const uint32_t i : indices) heights.emplace_back(measurements[i].z_m, measurements[i].variance_m2);
+        for (const Measurement& m : cell) heights.emplace_back(m.z_m, m.variance_m2);
         detail::build_cell(heights, rules, cell_patches);
         tiles[t]->set(local, cell_patches);
       });
