@@ -1,9 +1,9 @@
 target_sources(octoray PRIVATE
   atomic_file.cpp
-  binary_tree_body.cpp
-  input_file.cpp
   binary_file.cpp
+  binary_tree_body.cpp
   graph_reader.cpp
+  input_file.cpp
   kitti_reader.cpp
   octree_files.cpp
   ply_header.cpp

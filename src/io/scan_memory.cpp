@@ -8,14 +8,14 @@
 
 namespace octoray::detail {
 
-namespace {
-
 std::uint64_t physical_memory_bytes() {
   const long pages = ::sysconf(_SC_PHYS_PAGES);
   const long page_bytes = ::sysconf(_SC_PAGE_SIZE);
   if (pages <= 0 || page_bytes <= 0) return UINT64_MAX;  // unknown: let the allocator decide
   return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page_bytes);
 }
+
+namespace {
 
 std::string gib(double bytes) {
   char text[32];

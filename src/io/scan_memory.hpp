@@ -9,6 +9,9 @@
 
 namespace octoray::detail {
 
+/// This machine's physical memory in bytes (UINT64_MAX when unknown).
+std::uint64_t physical_memory_bytes();
+
 /// Throws IoError "<place>: a scan of N points needs X GiB, more than the Y GiB of memory
 /// of this machine" when `point_count` float points exceed the physical memory.
 void check_scan_fits_memory(std::uint64_t point_count, const std::string& place);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/atomic_file.hpp"
 #include "io/input_file.hpp"
+#include "io/scan_memory.hpp"
+#include "mls/patch_tile.hpp"
 
 #include <octoray/mls_io.hpp>
 
@@ -14,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <unordered_set>
 
 namespace octoray {
 
@@ -125,6 +128,10 @@ MlsMap read_mls_file(const std::filesystem::path& path) {
                       std::to_string(kMlsFormatVersion) + ")");
   MlsMap map(read_config(in));
   const auto cell_count = in.get<uint64_t>("the cell count");
+  // A cell alone in its tile costs a whole tile (12 kB for 24 bytes of file): a file of
+  // scattered cells could ask for far more memory than it is large. Refused before that.
+  const std::uint64_t max_tiles = detail::physical_memory_bytes() / sizeof(detail::PatchTile);
+  std::unordered_set<detail::TileKey> tiles;
   std::vector<Patch> patches;
   for (uint64_t c = 0; c < cell_count; ++c) {
     const std::size_t cell_offset = in.offset();
@@ -143,6 +150,10 @@ MlsMap read_mls_file(const std::filesystem::path& path) {
       patches.push_back(p);
     }
     if (!map.patches(cell).empty()) in.fail_at(cell_offset, "cell listed twice");
+    if (tiles.insert(detail::tile_key(cell)).second && tiles.size() > max_tiles)
+      in.fail_at(cell_offset, "the cells so far need " +
+                                  detail::readable_bytes(tiles.size() * sizeof(detail::PatchTile)) +
+                                  " of tiles, more than the memory of this machine");
     map.set_patches(cell, patches);
   }
   if (in.offset() != crc_offset || bytes.size() < sizeof(uint32_t))
