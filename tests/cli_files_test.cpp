@@ -123,6 +123,18 @@ TEST(CliFiles, FifosAndDevicesAreRefusedAtOnce) {
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"f.graph", "f.bt"}));
 }
 
+// Row 9's cousin: a .bt of two data bytes whose pruned leaves cover 2^48 voxels.
+TEST(CliFiles, ATreeOfHugePrunedLeavesIsRefusedBeforeExpandingThem) {
+  ScratchDir dir;
+  write_text(dir / "huge.bt", "# Octomap OcTree binary file\nid OcTree\nsize 9\nres 0.1\ndata\n\xaa\xaa");
+  const pid_t pid = spawn_octoray({"mls", "from-octree", dir / "huge.bt", "-o", dir / "h.mls"}, dir / "err");
+  EXPECT_EQ(wait_exit_within(pid, 5.0), 2);
+  expect_refused(CommandResult{2, "", read_file_bytes(dir / "err")}, 2,
+                 "octoray: " + (dir / "huge.bt") + ": its occupied leaves cover 281474976710656 voxels");
+  std::filesystem::remove(dir / "err");
+  EXPECT_EQ(files_in(dir.path()), std::set<std::string>{"huge.bt"});
+}
+
 // Row 10: every scan was mapped before a missing input was noticed.
 TEST(CliFiles, AMissingInputIsReportedBeforeAnyScanIsMapped) {
   ScratchDir dir;

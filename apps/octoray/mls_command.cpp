@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace octoray::cli {
@@ -60,7 +62,13 @@ int run_from_octree(const MlsArgs& args) {
   // A .bt stores no values: its leaves take the clamp bounds, which are either side of the
   // occupancy threshold whatever the parameters, so the defaults serve.
   const Octree tree = read_tree(args.input, to_log_odds(MapConfig{}));
-  const MlsMap map = mls_from_octree(tree, args.config);
+  std::optional<MlsMap> built;
+  try {
+    built.emplace(mls_from_octree(tree, args.config));
+  } catch (const std::length_error& error) {
+    throw IoError(args.input.string() + ": " + error.what());
+  }
+  const MlsMap& map = *built;
   write_mls(map, args.output);
   std::cout << "wrote " << args.output.string() << ": " << map.cell_count() << " cells, "
             << map.patch_count() << " patches at " << map.resolution_m() << " m\n";

@@ -150,6 +150,8 @@ std::vector<Measurement> to_measurements(const Scan& scan, const MlsConfig& conf
 /// @brief An MLS map from an occupancy octree: each column of occupied voxels becomes
 /// patches by the batch rule, a voxel being a height at its centre with variance
 /// resolution^2 / 12. The map's resolution is the tree's; `config` gives the rest.
+/// @throws std::length_error when the occupied voxels (pruned leaves expanded) would not
+/// fit in this machine's memory as measurements.
 MlsMap mls_from_octree(const Octree& tree, MlsConfig config = {});
 
 /// @brief The highest patch whose top is at or below z_m, if any.
