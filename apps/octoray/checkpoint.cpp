@@ -151,6 +151,9 @@ void Checkpoints::remove() {
   std::filesystem::remove(sidecar_, ignored);
   if (current_slot_ != 0) std::filesystem::remove(slot_path(current_slot_), ignored);
   current_slot_ = 0;
+  // Writes of earlier runs that a kill interrupted, to either file of the checkpoint.
+  for (const std::filesystem::path& file : {sidecar_, slot_path('a'), slot_path('b')})
+    detail::remove_stale_temporaries(file);
 }
 
 }  // namespace octoray::cli

@@ -108,7 +108,8 @@ const std::string& help_footer() {
 }
 
 void add_help_footers(CLI::App& app) {
-  app.footer(help_footer());
+  const std::string own = app.get_footer();
+  app.footer(own.empty() ? help_footer() : own + "\n" + help_footer());
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) add_help_footers(*sub);
 }
 

@@ -47,7 +47,7 @@ void check_output(const std::filesystem::path& output, std::initializer_list<con
 
 /// Exit codes and input rules, printed under every --help.
 const std::string& help_footer();
-/// Sets help_footer() on `app` and every subcommand below it.
+/// Adds help_footer() below the footer of `app` and of every subcommand below it.
 void add_help_footers(CLI::App& app);
 
 }  // namespace octoray::cli

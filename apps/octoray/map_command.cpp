@@ -315,6 +315,9 @@ void add_map_command(CLI::App& app, int& exit_code) {
                   "Write the map so far (OUTPUT.checkpoint with OUTPUT.checkpoint-a.ot or -b.ot) every N scans")
       ->check(at_least(1));
   map->add_flag("--resume", args->resume, "Continue a killed run from its last checkpoint (same arguments)");
+  map->footer("Ctrl-C or SIGTERM before the first scan is mapped ends the run at once, writing nothing; after it, the "
+              "run stops after the current scan and writes the map so far beside the output as "
+              "STEM.partial-N.EXT (N scans), never over the output.");
   map->callback([args, &exit_code] { exit_code = run_command([&] { return run_map(*args); }); });
 }
 

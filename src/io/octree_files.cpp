@@ -108,8 +108,7 @@ Header read_header(std::istream& in, const std::string& name) {
       if (header.id.empty() || !header.has_size || !header.has_res)
         throw IoError(name + ":" + std::to_string(line_number) + ": header lacks id, size or res");
       if (header.id != "OcTree")
-        throw IoError(name + ":" + std::to_string(line_number) + ": tree type '" + header.id +
-                      "' is not OcTree");
+        throw IoError(line_place(name, line_number) + "tree type " + detail::quote_token(header.id) + " is not OcTree");
       if (!(header.resolution_m > 0.0))
         throw IoError(name + ":" + std::to_string(line_number) + ": resolution must be > 0");
       return header;

@@ -43,11 +43,11 @@ VertexLayout find_vertex_layout(const PlyHeader& header, const std::string& name
   bool found[3] = {false, false, false};
   for (std::size_t i = 0; i < vertex->properties.size(); ++i) {
     const PlyProperty& property = vertex->properties[i];
-    if (property.is_list) throw IoError(place + "list property '" + property.name + "' in vertex is not supported");
+    if (property.is_list) throw IoError(place + "list property " + quote_token(property.name) + " in vertex is not supported");
     const int axis = property.name == "x" ? 0 : property.name == "y" ? 1 : property.name == "z" ? 2 : -1;
     if (axis >= 0) {
       if (property.type != PlyType::float32 && property.type != PlyType::float64)
-        throw IoError(place + "vertex property '" + property.name + "' must be float or double");
+        throw IoError(place + "vertex property " + quote_token(property.name) + " must be float or double");
       found[axis] = true;
       layout.property[axis] = i;
       layout.offset_bytes[axis] = layout.row_bytes;
@@ -129,12 +129,12 @@ class PlySource final : public SingleScanSource {
     for (const PlyProperty& property : element.properties) {
       // Rows of lists have no fixed size; no writer seen puts them before the vertices.
       if (property.is_list)
-        throw IoError(text_place(name_, element.header_line) + "element '" + element.name +
-                      "' with list properties before vertex is not supported in binary PLY");
+        throw IoError(text_place(name_, element.header_line) + "element " + quote_token(element.name) +
+                      " with list properties before vertex is not supported in binary PLY");
       row_bytes += ply_type_bytes(property.type);
     }
     if (row_bytes > 0 && element.count > file.remaining() / row_bytes)
-      file.fail_at(file.offset(), "element '" + element.name + "' claims " + std::to_string(element.count) +
+      file.fail_at(file.offset(), "element " + quote_token(element.name) + " claims " + std::to_string(element.count) +
                                       " rows but only " + std::to_string(file.remaining()) + " bytes are left");
     file.skip(element.count * row_bytes);
   }
@@ -155,7 +155,7 @@ class PlySource final : public SingleScanSource {
     for (std::size_t e = 0; e < layout_.element; ++e) {
       for (std::uint64_t row = 0; row < header_.elements[e].count; ++row)
         if (!next_row())
-          throw IoError(text_place(name_, line_number) + "file ends inside element '" + header_.elements[e].name + "'");
+          throw IoError(text_place(name_, line_number) + "file ends inside element " + quote_token(header_.elements[e].name));
     }
     const std::size_t property_count = vertex().properties.size();
     // Every value takes at least one character and one separator.
