@@ -13,6 +13,7 @@ add_executable(octoray_cli
   cli_checks.cpp
   run_command.cpp
   progress.cpp
+  map_args.cpp
   map_command.cpp
   map_summary.cpp
   mls_command.cpp

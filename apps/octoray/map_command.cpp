@@ -5,8 +5,9 @@
 #include "checkpoint.hpp"
 #include "cli_checks.hpp"
 #include "commands.hpp"
-#include "mls_output.hpp"
+#include "map_args.hpp"
 #include "map_summary.hpp"
+#include "mls_output.hpp"
 #include "progress.hpp"
 #include "stop_signal.hpp"
 
@@ -22,7 +23,6 @@
 #include <memory>
 #include <new>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,88 +32,6 @@ namespace octoray::cli {
 namespace {
 
 using detail::seconds_since;
-
-struct MapArgs {
-  std::vector<std::filesystem::path> inputs;
-  std::filesystem::path output;
-  MapConfig config;  // OctoMap's defaults, as graph2tree's
-  std::string backend = "auto";
-  int threads = 0;
-  int device_index = -1;
-  std::optional<std::array<double, 2>> clamping;  // MIN MAX
-  std::optional<std::array<double, 2>> sensor;    // MISS HIT
-  std::optional<std::array<float, 3>> origin;     // X Y Z
-  std::filesystem::path pose_file;
-  std::optional<std::array<double, 3>> origin_shift;  // X Y Z subtracted from every point and origin
-  std::uint64_t checkpoint_every = 0;  // scans; 0: no checkpoints
-  bool resume = false;
-  MlsOutputOptions mls;
-};
-
-const OptionNames kMapOptions{{"resolution_m", "--resolution"},  {"max_range_m", "--max-range"},
-                               {"clamp_min", "--clamping MIN MAX"}, {"clamp_max", "--clamping MIN MAX"},
-                               {"prob_miss", "--sensor MISS HIT"},  {"prob_hit", "--sensor MISS HIT"},
-                               {"threads", "--threads"},           {"device_index", "--device"}};
-
-/// The map parameters with --clamping and --sensor applied, checked by the library's rules
-/// (graph2tree's, so no argument it rejects is accepted here).
-MapConfig map_config(const MapArgs& args) {
-  MapConfig config = args.config;
-  if (const auto& clamping = args.clamping) {
-    config.clamp_min = (*clamping)[0];
-    config.clamp_max = (*clamping)[1];
-  }
-  if (const auto& sensor = args.sensor) {
-    config.prob_miss = (*sensor)[0];
-    config.prob_hit = (*sensor)[1];
-  }
-  validate_as_options(kMapOptions, [&] { validate(config); });
-  return config;
-}
-
-/// Everything that decides the map, one "name value" a line: a checkpoint resumes only a
-/// run whose text is the same. Inputs are named absolutely, with their sizes.
-std::string map_parameters(const MapArgs& args, const MapConfig& c) {
-  std::ostringstream text;
-  text.precision(17);
-  text << "resolution_m " << c.resolution_m << "\nmax_range_m " << c.max_range_m << "\nprob_hit " << c.prob_hit
-       << "\nprob_miss " << c.prob_miss << "\nclamp_min " << c.clamp_min << "\nclamp_max " << c.clamp_max
-       << "\noccupancy_threshold " << c.occupancy_threshold << "\n";
-  if (const auto& o = args.origin) text << "origin " << (*o)[0] << " " << (*o)[1] << " " << (*o)[2] << "\n";
-  if (!args.pose_file.empty()) text << "pose " << std::filesystem::absolute(args.pose_file).string() << "\n";
-  if (const auto& s = args.origin_shift) text << "origin_shift " << (*s)[0] << " " << (*s)[1] << " " << (*s)[2] << "\n";
-  for (const auto& input : args.inputs) {
-    std::error_code error;
-    const auto bytes = std::filesystem::file_size(input, error);
-    text << "input " << std::filesystem::absolute(input).string() << " " << (error ? 0 : bytes) << "\n";
-  }
-  return text.str();
-}
-
-ScanSourceOptions source_options(const MapArgs& args) {
-  ScanSourceOptions options;
-  if (const auto& o = args.origin) options.origin = Eigen::Vector3f((*o)[0], (*o)[1], (*o)[2]);
-  if (!args.pose_file.empty()) options.pose_file = args.pose_file;
-  return options;
-}
-
-/// Everything that can fail before the first scan is mapped, so a bad argument or file
-/// costs no work: the parameters, the outputs, and every input opened (a .graph's node
-/// count checked against its size, a .bin's line of poses.txt, a PLY header, the pose file).
-MapConfig check_before_mapping(const MapArgs& args) {
-  const MapConfig config = map_config(args);
-  validate_as_options(kMapOptions, [&] { validate(MapperOptions{Backend::automatic, args.threads, args.device_index}); });
-  if (!args.mls.path.empty() && (args.checkpoint_every > 0 || args.resume))
-    throw std::invalid_argument("--mls cannot be combined with --checkpoint-every or --resume: checkpoints hold the "
-                                "octree only");
-  std::vector<std::filesystem::path> inputs = args.inputs;
-  if (!args.pose_file.empty()) inputs.push_back(args.pose_file);
-  check_output(args.output, {".ot", ".bt"}, inputs);
-  if (!args.mls.path.empty()) check_output(args.mls.path, {".mls"}, inputs);
-  const ScanSourceOptions options = source_options(args);
-  for (const auto& input : args.inputs) open_scan_source(input, options);
-  return config;
-}
 
 /// Moves a scan into the shifted frame: each coordinate minus the shift, computed in double
 /// and rounded once to float.
