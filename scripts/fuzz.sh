@@ -15,7 +15,7 @@ targets=("$@")
 build_dir="${BUILD_DIR:-build-fuzz}"
 
 CXX="${CXX:-clang++}" cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DOCTORAY_BUILD_FUZZERS=ON -DOCTORAY_BUILD_TESTS=OFF -DOCTORAY_BUILD_BENCH=OFF -DOCTORAY_BUILD_APPS=OFF >/dev/null
+  -DOCTORAY_BUILD_FUZZERS=ON -DOCTORAY_BUILD_TESTS=OFF -DOCTORAY_BUILD_BENCH=OFF -DOCTORAY_BUILD_APPS=OFF -DOCTORAY_BUILD_PYTHON=OFF >/dev/null
 nice -n 10 cmake --build "$build_dir" -j "${JOBS:-2}"
 python3 scripts/make-fuzz-corpus.py "$build_dir/corpus"
 

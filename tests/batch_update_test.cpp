@@ -2,6 +2,7 @@
 // The premises of stage 3, checked against liboctomap rather than believed: a scan's
 // unique updates give the same tree in any order, and the thread count changes nothing.
 #include "support/octomap_oracle.hpp"
+#include "support/scratch_dir.hpp"
 
 #include "core/serial_stage.hpp"
 
@@ -66,8 +67,9 @@ TEST(OctreeFiles, ReadingWhatWeWroteGivesTheSameTreeAndBytes) {
   config.max_range_m = 30.0;
   Mapper mapper(config, MapperOptions{Backend::tbb, 0});
   for (const Scan& scan : ouster_scans()) mapper.insert(scan);
-  const auto dir = std::filesystem::temp_directory_path();
-  const auto ot = dir / "octoray_roundtrip.ot", bt = dir / "octoray_roundtrip.bt";
+  // A folder of this test's own: parallel runs (other builds too) share the temp folder.
+  const test::ScratchDir dir;
+  const auto ot = dir / "roundtrip.ot", bt = dir / "roundtrip.bt";
   write_ot(mapper.tree(), ot);
   write_bt(mapper.tree(), bt);
   const Octree from_ot = read_tree(ot, mapper.tree().params());
@@ -77,10 +79,9 @@ TEST(OctreeFiles, ReadingWhatWeWroteGivesTheSameTreeAndBytes) {
   octomap::OcTree octomap_bt(0.2);
   ASSERT_TRUE(octomap_bt.readBinary(bt.string()));
   EXPECT_EQ(test::octomap_ot_bytes(*from_bt.to_octomap()), test::octomap_ot_bytes(octomap_bt));
-  const auto bt_again = dir / "octoray_roundtrip_again.bt";
+  const auto bt_again = dir / "roundtrip_again.bt";
   write_bt(from_bt, bt_again);
   EXPECT_EQ(test::read_file_bytes(bt_again.string()), test::read_file_bytes(bt.string()));
-  for (const auto& p : {ot, bt, bt_again}) std::filesystem::remove(p);
 }
 
 TEST(OctreeFiles, CorruptFilesAreRefusedNamingTheFile) {
@@ -90,12 +91,12 @@ TEST(OctreeFiles, CorruptFilesAreRefusedNamingTheFile) {
   Scan scan;
   scan.points_world = {{1.0f, 2.0f, 0.5f}, {-3.0f, 1.0f, 0.2f}};
   mapper.insert(scan);
-  const auto dir = std::filesystem::temp_directory_path();
+  const test::ScratchDir dir;
   for (const char* extension : {".ot", ".bt"}) {
-    const auto good = dir / (std::string("octoray_corrupt_good") + extension);
+    const auto good = dir / (std::string("corrupt_good") + extension);
     write_tree(mapper.tree(), good);
     const std::string bytes = test::read_file_bytes(good.string());
-    const auto bad = dir / (std::string("octoray_corrupt") + extension);
+    const auto bad = dir / (std::string("corrupt") + extension);
     for (std::size_t keep : {bytes.size() - 1, bytes.size() - 7, std::size_t{40}, std::size_t{0}}) {
       { std::ofstream(bad, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(keep)); }
       try {
@@ -105,19 +106,15 @@ TEST(OctreeFiles, CorruptFilesAreRefusedNamingTheFile) {
         EXPECT_NE(std::string(error.what()).find(bad.string()), std::string::npos) << error.what();
       }
     }
-    std::filesystem::remove(good);
-    std::filesystem::remove(bad);
   }
 }
 
 TEST(OctreeFiles, UnwritablePathLeavesNothingBehind) {
   Octree tree(0.1, to_log_odds(MapConfig{}));
   EXPECT_THROW(write_tree(tree, "/nonexistent-dir/out.bt"), IoError);
-  const auto dir = std::filesystem::temp_directory_path() / "octoray_unwritable";
-  std::filesystem::create_directories(dir);
+  const test::ScratchDir dir;
   EXPECT_THROW(write_tree(tree, dir / "out.xyz"), IoError);
-  EXPECT_TRUE(std::filesystem::is_empty(dir));
-  std::filesystem::remove_all(dir);
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
 }  // namespace
