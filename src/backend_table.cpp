@@ -29,15 +29,15 @@ AutoOffer vulkan_refused() { return {false, "no Vulkan GPU: " + vulkan_not_built
 #endif
 
 constexpr BackendEntry kTable[] = {
-    // backend, name, help, unavailable reason, stage, double buffered, parallel merge, auto rank, auto offer, devices
-    {Backend::serial, "serial", "the reference, one thread", runs_anywhere, serial_stage, false, false, 0, nullptr,
+    // backend, name, help, unavailable reason, stage, double buffered, parallel merge, bbx limit, auto rank, auto offer, devices
+    {Backend::serial, "serial", "the reference, one thread", runs_anywhere, serial_stage, false, false, true, 0, nullptr,
      nullptr},
-    {Backend::tbb, "tbb", "TBB on the CPU's cores", runs_anywhere, tbb_stage, false, true, 1, always_taken, nullptr},
+    {Backend::tbb, "tbb", "TBB on the CPU's cores", runs_anywhere, tbb_stage, false, true, true, 1, always_taken, nullptr},
 #ifdef OCTORAY_HAVE_VULKAN
     {Backend::vulkan, "vulkan", "a Vulkan GPU, or lavapipe on the CPU", vulkan_unavailable_reason, vulkan_stage, true,
-     true, 2, vulkan_auto_offer, list_vulkan_devices},
+     true, false, 2, vulkan_auto_offer, list_vulkan_devices},
 #else
-    {Backend::vulkan, "vulkan", "a Vulkan GPU, not in this build", vulkan_not_built, nullptr, true, true, 2,
+    {Backend::vulkan, "vulkan", "a Vulkan GPU, not in this build", vulkan_not_built, nullptr, true, true, false, 2,
      vulkan_refused, nullptr},
 #endif
 };

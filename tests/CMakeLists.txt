@@ -95,3 +95,12 @@ if(TARGET octoray_bench_runner)
            COMMAND ${CMAKE_COMMAND} -DOCTORAY=$<TARGET_FILE:octoray_cli> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_bench -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bench_test.cmake)
 endif()
+# The accelerated insert into OctoMap's own trees; every point of the scans at 30 m is `long`.
+add_executable(octomap_backend_test octomap_backend_test.cpp)
+target_link_libraries(octomap_backend_test PRIVATE octoray_test_support TBB::tbb)
+target_include_directories(octomap_backend_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+if(OCTORAY_WITH_VULKAN)
+  target_compile_definitions(octomap_backend_test PRIVATE OCTORAY_HAVE_VULKAN)
+endif()
+gtest_discover_tests(octomap_backend_test TEST_FILTER "-*Long*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(octomap_backend_test TEST_FILTER "*Long*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)

@@ -6,5 +6,7 @@ target_sources(octoray PRIVATE
   octree.cpp
   octree_ops.cpp
   octree_update.cpp
+  octomap_engine.cpp
+  discretize.cpp
   serial_stage.cpp
   update_sort.cpp)

@@ -4,6 +4,8 @@
 
 #include "core/backend_table.hpp"
 
+#include <octoray/config.hpp>
+
 #include <stdexcept>
 
 namespace octoray {
@@ -25,6 +27,9 @@ std::unique_ptr<UpdateStage> make_update_stage(Backend backend, const TraversalP
   const BackendEntry& entry = backend_entry(backend);
   if (const std::string why = entry.unavailable_reason(); !why.empty())
     throw std::runtime_error("backend '" + std::string(entry.name) + "' is not available: " + why);
+  if (traversal.bbx && !entry.bounding_box_limit)
+    throw InvalidConfig("bbx", "backend '" + std::string(entry.name) +
+                                   "' cannot apply a bounding-box limit (use serial or tbb)");
   return entry.make_stage(StageOptions{traversal, threads, device_index});
 }
 

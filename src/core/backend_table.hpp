@@ -38,6 +38,8 @@ struct BackendEntry {
   /// Stage 3 updates the root's subtrees in parallel (the serial backend is the
   /// specification: nothing of it runs in parallel).
   bool parallel_merge;
+  /// Stages 1-2 apply OctoMap's bounding-box limit (TraversalParams::bbx).
+  bool bounding_box_limit;
   /// `auto` takes the available row of the highest rank whose offer is taken; 0: never.
   int auto_rank;
   AutoOffer (*auto_offer)();  ///< null when auto_rank is 0

@@ -41,17 +41,18 @@ int child_index(uint64_t morton, int depth) {
   return static_cast<int>((morton >> (3 * (kTreeDepth - 1 - depth))) & 7);
 }
 
-/// The frame's node is done with: prune it or take the max, then tell the parent.
-void leave(OctreeStorage& impl, std::array<Frame, kTreeDepth + 1>& stack, int depth) {
+/// The frame's node is done with: prune it or take the max (not with lazy evaluation,
+/// which leaves inner nodes to update_inner_occupancy()), then tell the parent.
+void leave(OctreeStorage& impl, std::array<Frame, kTreeDepth + 1>& stack, int depth, bool lazy_eval) {
   Frame& frame = stack[depth];
   if (!frame.dirty) return;
-  if (depth < kTreeDepth && !impl.prune_node(frame.ref)) impl.set_max_of_children(frame.ref);
+  if (depth < kTreeDepth && !lazy_eval && !impl.prune_node(frame.ref)) impl.set_max_of_children(frame.ref);
   if (depth > 1) stack[depth - 1].dirty = true;
 }
 
 /// Applies the updates below one child of the root; returns whether anything changed.
 bool update_subtree(OctreeStorage& impl, const LogOddsParams& params, Frame top,
-                    std::span<const VoxelUpdate> updates) {
+                    std::span<const VoxelUpdate> updates, bool lazy_eval) {
   std::array<Frame, kTreeDepth + 1> stack{};
   stack[1] = top;
   int depth = 1;  // depth of the deepest frame on the stack
@@ -62,7 +63,7 @@ bool update_subtree(OctreeStorage& impl, const LogOddsParams& params, Frame top,
     if (u > 0) {
       const int highest_differing_group = (63 - std::countl_zero(morton ^ previous)) / 3;
       const int shared_depth = kTreeDepth - 1 - highest_differing_group;
-      for (; depth > shared_depth; --depth) leave(impl, stack, depth);
+      for (; depth > shared_depth; --depth) leave(impl, stack, depth, lazy_eval);
     }
     previous = morton;
 
@@ -100,13 +101,13 @@ bool update_subtree(OctreeStorage& impl, const LogOddsParams& params, Frame top,
       }
     }
   }
-  for (; depth >= 1; --depth) leave(impl, stack, depth);
+  for (; depth >= 1; --depth) leave(impl, stack, depth, lazy_eval);
   return stack[1].dirty;
 }
 
 }  // namespace
 
-void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bool parallel) {
+void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bool parallel, bool lazy_eval) {
   if (sorted_updates.empty()) return;
   OctreeStorage& impl = OctreeAccess::storage(tree);
   const LogOddsParams& params = tree.params();
@@ -148,7 +149,9 @@ void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bo
     begin = end;
   }
 
-  auto run = [&](std::size_t i) { parts[i].changed = update_subtree(impl, params, parts[i].top, parts[i].updates); };
+  auto run = [&](std::size_t i) { 
+    parts[i].changed = update_subtree(impl, params, parts[i].top, parts[i].updates, lazy_eval);
+  };
   if (parallel && parts.size() > 1) {
     tbb::parallel_for(std::size_t{0}, parts.size(), run);
   } else {
@@ -156,7 +159,7 @@ void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bo
   }
 
   const bool changed = std::any_of(parts.begin(), parts.end(), [](const Part& p) { return p.changed; });
-  if (changed && !impl.prune_node(root_ref)) impl.set_max_of_children(root_ref);
+  if (changed && !lazy_eval && !impl.prune_node(root_ref)) impl.set_max_of_children(root_ref);
 }
 
 }  // namespace octoray::detail

@@ -21,6 +21,7 @@ inline VoxelUpdate make_update(const Key& key, bool occupied) {
 /// Applies one scan's sorted, unique updates: hits add `params.hit`, misses
 /// `params.miss`, with OctoMap's clamping, early exit, expansion and pruning. Subtrees of
 /// the root are updated in parallel (in the caller's task arena) when `parallel` is set.
-void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bool parallel);
+/// With `lazy_eval`, as OctoMap's lazy_eval, inner nodes are neither pruned nor updated.
+void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bool parallel, bool lazy_eval = false);
 
 }  // namespace octoray::detail

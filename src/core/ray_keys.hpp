@@ -4,6 +4,8 @@
 // what is reproduced).
 #pragma once
 
+#include "core/bbx_limit.hpp"
+
 #include <octoray/key.hpp>
 
 #include <Eigen/Core>
@@ -17,10 +19,12 @@ struct TraversalParams {
   double resolution_m = 0.1;
   double inverse_resolution = 10.0;  ///< 1.0 / resolution_m, as OctoMap multiplies by it
   double max_range_m = -1.0;         ///< negative: unlimited
+  /// OctoMap's bounding-box limit; a stage that cannot apply it refuses it (backend table).
+  std::optional<BoundingBoxLimit> bbx;
 };
 
 inline TraversalParams make_traversal_params(double resolution_m, double max_range_m) {
-  return TraversalParams{resolution_m, 1.0 / resolution_m, max_range_m};
+  return TraversalParams{resolution_m, 1.0 / resolution_m, max_range_m, std::nullopt};
 }
 
 /// Key of a point of float or double coordinates, or nothing when one is outside the key range.

@@ -3,6 +3,7 @@
 // over a whole scan, the TBB stage over one run of points per task.
 #pragma once
 
+#include "core/bbx_trace.hpp"
 #include "core/key_collector.hpp"
 #include "core/update_stage.hpp"
 
@@ -14,6 +15,10 @@ namespace octoray::detail {
 /// free keys and occupied endpoints go into `collector`, the counts are added to `counters`.
 inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
                          const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
+  if (params.bbx) {
+    trace_points_in_bbx(origin, points, params, *params.bbx, collector, counters);
+    return;
+  }
   RayCounters run;
   for (const Eigen::Vector3f& point : points) {
     if (!is_finite(point)) {
