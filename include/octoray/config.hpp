@@ -1,10 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <Eigen/Core>
+
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 namespace octoray {
+
+/// @brief An axis-aligned box in metres, corners included.
+struct BoundingBox {
+  Eigen::Vector3f min_m = Eigen::Vector3f::Zero();
+  Eigen::Vector3f max_m = Eigen::Vector3f::Zero();
+};
 
 /// @brief Mapping parameters, defaulting to OctoMap's (graph2tree's) values.
 struct MapConfig {
@@ -16,6 +25,16 @@ struct MapConfig {
   double clamp_min = 0.1192;
   double clamp_max = 0.971;
   double occupancy_threshold = 0.5;
+  /// OctoMap's bounding-box limit (setBBXMin/Max + useBBXLimit): only end points inside
+  /// the box and within max range count, each with the free voxels of its ray walked back
+  /// from the end while inside the box. Not on the vulkan backend.
+  std::optional<BoundingBox> bbx;
+  /// insertPointCloud's `discretize`: each end point moves to its voxel's centre, one
+  /// point per voxel, before the rays are traced.
+  bool discretize = false;
+  /// insertPointCloud's `lazy_eval`: inner nodes are neither pruned nor updated until
+  /// Octree::update_inner_occupancy() is called.
+  bool lazy_eval = false;
 };
 
 /// @brief A parameter out of range; field() names the member (as "clamp_min").
@@ -32,7 +51,8 @@ class InvalidConfig : public std::invalid_argument {
 /// @brief Checks what graph2tree checks, and that every value is a finite number:
 /// resolution_m > 0, max_range_m finite (negative: unlimited),
 /// 0 <= prob_miss < prob_hit <= 1, 0 <= clamp_min < clamp_max <= 1 and
-/// 0 <= occupancy_threshold <= 1. @throws InvalidConfig saying which value and why.
+/// 0 <= occupancy_threshold <= 1; a bounding box of finite corners, min <= max on each
+/// axis, both inside the key range. @throws InvalidConfig saying which value and why.
 void validate(const MapConfig& config);
 
 /// @brief The float log-odds OctoMap derives from a MapConfig's probabilities.

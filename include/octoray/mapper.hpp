@@ -23,7 +23,8 @@ struct MapperOptions {
 void validate(const MapperOptions& options);
 
 /// @brief Inserts scans into an Octree exactly as octomap::OcTree::insertPointCloud(
-/// cloud, origin, max_range, lazy_eval = false, discretize = false) would.
+/// cloud, origin, max_range, lazy_eval, discretize) would, with MapConfig's bbx,
+/// discretize and lazy_eval as OctoMap's bounding-box limit and insert arguments.
 ///
 /// All its parallel work runs in its own TBB task arena of `MapperOptions::threads`
 /// threads, so Mappers of different thread counts can run side by side in one program
@@ -31,8 +32,9 @@ void validate(const MapperOptions& options);
 class Mapper {
  public:
   /// @brief A Mapper with an empty tree.
-  /// @throws InvalidConfig for a bad config or options; std::runtime_error when the
-  /// backend is not available, saying why.
+  /// @throws InvalidConfig for a bad config or options, or a bounding box on a backend
+  /// that cannot apply it (vulkan); std::runtime_error when the backend is not available,
+  /// saying why.
   explicit Mapper(const MapConfig& config, const MapperOptions& options = {});
   /// @brief A Mapper that goes on inserting into `initial_tree` (e.g. a checkpoint).
   /// @throws std::invalid_argument when the tree's resolution or log-odds parameters are

@@ -7,11 +7,13 @@
 #include <octoray/detail/octomap_engine.hpp>
 #include <octoray/detail/octomap_tree_update.hpp>
 
+#include <octomap/ColorOcTree.h>
 #include <octomap/Pointcloud.h>
 #include <octomap/octomap_types.h>
 
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 
 namespace octoray {
 
@@ -27,7 +29,9 @@ struct OctomapBackendOptions {
 /// clamping, bounding-box limit and change detection are read from the tree at each call;
 /// afterwards the tree equals (operator==, .ot bytes, size(), changed keys) what the same
 /// OctoMap call gives. `Tree` is octomap::OcTree, ColorOcTree, OcTreeStamped, or another
-/// OccupancyOcTreeBase of 16 levels. One object holds the worker threads and buffers: keep
+/// OccupancyOcTreeBase of 16 levels. A ColorOcTree is updated with lazy_eval = true only:
+/// the colour its pruneNode averages depends on the order of OctoMap's per-voxel updates
+/// (docs/compatibility.md). One object holds the worker threads and buffers: keep
 /// it for many calls, from one thread at a time.
 class OctomapBackend {
  public:
@@ -39,11 +43,12 @@ class OctomapBackend {
   Backend backend() const { return engine_->backend(); }
 
   /// @brief As `tree.insertPointCloud(scan, sensor_origin, maxrange, lazy_eval, discretize)`.
-  /// @throws std::invalid_argument for a tree of another depth, or a bounding-box limit on
-  /// a backend that cannot apply it (vulkan).
+  /// @throws std::invalid_argument for a tree of another depth, a ColorOcTree without
+  /// lazy_eval, or a bounding-box limit on a backend that cannot apply it (vulkan).
   template <class Tree>
   void insert_point_cloud(Tree& tree, const octomap::Pointcloud& scan, const octomap::point3d& sensor_origin,
                           double maxrange = -1.0, bool lazy_eval = false, bool discretize = false) {
+    check_lazy<Tree>(lazy_eval);
     apply(tree, engine_->scan_updates(scan, sensor_origin, nullptr, request(tree, maxrange, discretize)), lazy_eval);
   }
 
@@ -53,6 +58,7 @@ class OctomapBackend {
   void insert_point_cloud(Tree& tree, const octomap::Pointcloud& scan, const octomap::point3d& sensor_origin,
                           const octomap::pose6d& frame_origin, double maxrange = -1.0, bool lazy_eval = false,
                           bool discretize = false) {
+    check_lazy<Tree>(lazy_eval);
     apply(tree, engine_->scan_updates(scan, sensor_origin, &frame_origin, request(tree, maxrange, discretize)),
           lazy_eval);
   }
@@ -64,6 +70,7 @@ class OctomapBackend {
   void insert_point_cloud_rays(Tree& tree, const octomap::Pointcloud& scan, const octomap::point3d& origin,
                                double /*maxrange*/ = -1.0, bool lazy_eval = false) {
     check_depth(tree);
+    check_lazy<Tree>(lazy_eval);
     if (scan.size() < 1) return;
     apply(tree, engine_->ray_updates(scan, origin, tree.getResolution()), lazy_eval);
   }
@@ -95,6 +102,15 @@ class OctomapBackend {
       }
     }
     return r;
+  }
+
+  template <class Tree>
+  static void check_lazy(bool lazy_eval) {
+    if (std::is_base_of_v<octomap::ColorOcTreeNode, typename Tree::NodeType> && !lazy_eval)
+      throw std::invalid_argument(
+          "OctomapBackend: a ColorOcTree needs lazy_eval = true (then updateInnerOccupancy() and prune()): the "
+          "colours its pruning averages depend on the order of OctoMap's updates, which the parallel update does "
+          "not follow");
   }
 
   template <class Tree>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <octoray/config.hpp>
+#include <octoray/key.hpp>
 
 #include <cmath>
 #include <sstream>
@@ -28,6 +29,22 @@ void check_probability_pair(const char* low_field, double low, const char* high_
                                        high_field + " <= 1 (got " + number(low) + " " + number(high) + ")");
 }
 
+void check_bbx(const BoundingBox& box, double resolution_m) {
+  const char* axes = "xyz";
+  for (int i = 0; i < 3; ++i) {
+    const std::string axis(1, axes[i]);
+    check_finite("bbx", box.min_m[i]);
+    check_finite("bbx", box.max_m[i]);
+    if (!(box.min_m[i] <= box.max_m[i]))
+      throw InvalidConfig("bbx", "bbx: min " + axis + " " + number(box.min_m[i]) + " is above max " + axis + " " +
+                                     number(box.max_m[i]));
+    for (float corner : {box.min_m[i], box.max_m[i]})
+      if (!coord_to_key(corner, 1.0 / resolution_m))
+        throw InvalidConfig("bbx", "bbx: " + axis + " " + number(corner) + " lies outside the key range at " +
+                                       number(resolution_m) + " m");
+  }
+}
+
 }  // namespace
 
 void validate(const MapConfig& config) {
@@ -41,6 +58,7 @@ void validate(const MapConfig& config) {
   if (!(config.occupancy_threshold >= 0.0 && config.occupancy_threshold <= 1.0))
     throw InvalidConfig("occupancy_threshold", "occupancy_threshold must lie in [0, 1] (got " +
                                                    number(config.occupancy_threshold) + ")");
+  if (config.bbx) check_bbx(*config.bbx, config.resolution_m);
 }
 
 float logodds(double probability) {

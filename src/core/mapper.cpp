@@ -3,6 +3,7 @@
 
 #include "core/backend_table.hpp"
 #include "core/clock.hpp"
+#include "core/discretize.hpp"
 
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
@@ -16,10 +17,12 @@ namespace octoray {
 using detail::seconds_since;
 
 struct Mapper::Impl {
-  Impl(const detail::BackendEntry& backend_entry, int threads)
-      : entry(backend_entry), arena(threads > 0 ? threads : tbb::task_arena::automatic) {}
+  Impl(const detail::BackendEntry& backend_entry, int threads, bool lazy)
+      : entry(backend_entry), lazy_eval(lazy), arena(threads > 0 ? threads : tbb::task_arena::automatic) {}
 
   const detail::BackendEntry& entry;
+  const bool lazy_eval;
+  Scan discretized;  ///< the scan being inserted, with MapConfig::discretize
   /// Where the merge and the double buffering run: this Mapper's threads only.
   tbb::task_arena arena;
   tbb::task_group merging;  ///< used inside `arena` only
@@ -31,7 +34,7 @@ struct Mapper::Impl {
   /// Stage 3 of the pending scan, in the calling thread's arena; returns its seconds.
   double merge_pending(Octree& tree) {
     const auto start = std::chrono::steady_clock::now();
-    detail::apply_updates(tree, pending.updates, entry.parallel_merge);
+    detail::apply_updates(tree, pending.updates, entry.parallel_merge, lazy_eval);
     return seconds_since(start);
   }
 };
@@ -45,6 +48,16 @@ void validate(const MapperOptions& options) {
 }
 
 namespace {
+
+/// OctoMap's setBBXMin/Max: the corners and their keys (validate() checked the range).
+detail::BoundingBoxLimit bbx_limit(const BoundingBox& box, double resolution_m) {
+  detail::BoundingBoxLimit limit;
+  limit.min_m = box.min_m;
+  limit.max_m = box.max_m;
+  limit.min_key = *detail::point_to_key(box.min_m, 1.0 / resolution_m);
+  limit.max_key = *detail::point_to_key(box.max_m, 1.0 / resolution_m);
+  return limit;
+}
 
 const MapConfig& validated(const MapConfig& config) {
   validate(config);
@@ -78,16 +91,21 @@ Mapper::Mapper(const MapConfig& config, Octree initial_tree, const MapperOptions
     throw std::invalid_argument("the initial tree's log-odds (" + describe(tree_.params()) +
                                 ") are not the config's (" + describe(to_log_odds(config)) + ")");
   backend_ = resolve_backend(options.backend);
-  impl_ = std::make_unique<Impl>(detail::backend_entry(backend_), options.threads);
-  impl_->stage = detail::make_update_stage(
-      backend_, detail::make_traversal_params(config.resolution_m, config.max_range_m), options.threads,
-      options.device_index);
+  impl_ = std::make_unique<Impl>(detail::backend_entry(backend_), options.threads, config.lazy_eval);
+  detail::TraversalParams traversal = detail::make_traversal_params(config.resolution_m, config.max_range_m);
+  if (config.bbx) traversal.bbx = bbx_limit(*config.bbx, config.resolution_m);
+  impl_->stage = detail::make_update_stage(backend_, traversal, options.threads, options.device_index);
 }
 
 Mapper::~Mapper() = default;
 
 void Mapper::insert(const Scan& scan) {
   Impl& impl = *impl_;
+  if (config_.discretize) {
+    impl.discretized.origin_world = scan.origin_world;
+    detail::discretize_points(scan.points_world, config_.resolution_m, impl.discretized.points_world);
+  }
+  const Scan& traced = config_.discretize ? impl.discretized : scan;
   const auto start = std::chrono::steady_clock::now();
   if (impl.entry.double_buffered && impl.has_pending) {
     // The previous scan merges on this Mapper's workers while this one is computed.
@@ -100,7 +118,7 @@ void Mapper::insert(const Scan& scan) {
     impl.arena.execute([&] {
       impl.merging.run([&] { merge_s = impl.merge_pending(tree_); });
       try {
-        impl.stage->compute(scan, impl.computing);
+        impl.stage->compute(traced, impl.computing);
       } catch (...) {
         finish_merge();  // the tree then holds every scan before this one
         throw;
@@ -109,7 +127,7 @@ void Mapper::insert(const Scan& scan) {
       finish_merge();
     });
   } else {
-    impl.stage->compute(scan, impl.computing);
+    impl.stage->compute(traced, impl.computing);
     stats_.traverse_s += seconds_since(start);
   }
 
