@@ -23,3 +23,7 @@ if(OCTORAY_WITH_VULKAN)
 endif()
 add_executable(octoray_mls_bench mls_bench.cpp)
 target_link_libraries(octoray_mls_bench PRIVATE octoray_bench_data benchmark::benchmark)
+
+add_executable(octoray_octomap_backend_bench octomap_backend_bench.cpp)
+target_link_libraries(octoray_octomap_backend_bench PRIVATE octoray_bench_data benchmark::benchmark)
+target_compile_definitions(octoray_octomap_backend_bench PRIVATE OCTORAY_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

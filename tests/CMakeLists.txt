@@ -76,6 +76,7 @@ if(NOT OCTORAY_SANITIZE)
   add_test(NAME find_package_consumer
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
+            -DGRAPH=${CMAKE_CURRENT_SOURCE_DIR}/data/ouster-os1-128/scans.graph
             -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
 endif()

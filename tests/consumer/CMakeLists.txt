@@ -9,3 +9,12 @@ find_package(octoray REQUIRED)
 
 add_executable(octoray_consumer main.cpp)
 target_link_libraries(octoray_consumer PRIVATE octoray::octoray)
+
+# An OctoMap program, built without octoray and with its accelerated insert call.
+find_package(octomap REQUIRED)
+add_executable(octomap_program octomap_program.cpp)
+target_include_directories(octomap_program PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(octomap_program PRIVATE ${OCTOMAP_LIBRARIES})
+add_executable(octomap_program_accelerated octomap_program.cpp)
+target_compile_definitions(octomap_program_accelerated PRIVATE OCTORAY_ACCELERATED)
+target_link_libraries(octomap_program_accelerated PRIVATE octoray::octoray)
