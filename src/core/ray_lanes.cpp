@@ -182,7 +182,8 @@ bool ray_lanes_available() {
 
 void trace_points_in_lanes(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
                            const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
-  if (ray_lanes_available()) trace_avx2(origin, points, params, collector, counters);
+  // A bounding-box limit walks each ray back from its end: trace_points' scalar loop does it.
+  if (ray_lanes_available() && !params.bbx) trace_avx2(origin, points, params, collector, counters);
   else trace_points(origin, points, params, collector, counters);
 }
 
