@@ -27,5 +27,9 @@ target_link_libraries(octoray_mls_bench PRIVATE octoray_bench_data benchmark::be
 add_executable(octoray_query_bench query_bench.cpp)
 target_link_libraries(octoray_query_bench PRIVATE octoray_bench_data benchmark::benchmark)
 
+add_executable(octoray_octomap_backend_bench octomap_backend_bench.cpp)
+target_link_libraries(octoray_octomap_backend_bench PRIVATE octoray_bench_data benchmark::benchmark)
+target_compile_definitions(octoray_octomap_backend_bench PRIVATE OCTORAY_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
 add_executable(octoray_bridge_bench bridge_bench.cpp)
 target_link_libraries(octoray_bridge_bench PRIVATE octoray_bench_data benchmark::benchmark)

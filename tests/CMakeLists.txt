@@ -78,6 +78,7 @@ if(NOT OCTORAY_SANITIZE)
   add_test(NAME find_package_consumer
     COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_test -DGENERATOR=${CMAKE_GENERATOR}
+            -DGRAPH=${CMAKE_CURRENT_SOURCE_DIR}/data/ouster-os1-128/scans.graph
             -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
 endif()
@@ -109,3 +110,17 @@ if(OCTORAY_WITH_VULKAN)
 endif()
 octoray_add_test(leaf_range_test leaf_range_test.cpp)
 octoray_add_test(concurrent_queries_test concurrent_queries_test.cpp)
+
+# The accelerated insert into OctoMap's own trees; every point of the scans at 30 m is `long`.
+add_executable(octomap_backend_test octomap_backend_test.cpp)
+target_link_libraries(octomap_backend_test PRIVATE octoray_test_support TBB::tbb)
+target_include_directories(octomap_backend_test PRIVATE ${PROJECT_SOURCE_DIR}/src)
+octoray_add_test(octomap_backend_types_test octomap_backend_types_test.cpp)
+octoray_add_test(mapper_options_test mapper_options_test.cpp)
+if(OCTORAY_WITH_VULKAN)
+  target_compile_definitions(mapper_options_test PRIVATE OCTORAY_HAVE_VULKAN)
+  target_compile_definitions(octomap_backend_test PRIVATE OCTORAY_HAVE_VULKAN)
+  target_compile_definitions(octomap_backend_types_test PRIVATE OCTORAY_HAVE_VULKAN)
+endif()
+gtest_discover_tests(octomap_backend_test TEST_FILTER "-*Long*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(octomap_backend_test TEST_FILTER "*Long*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)

@@ -12,5 +12,7 @@ target_sources(octoray PRIVATE
   octree_ops.cpp
   octree_update.cpp
   ray_cast.cpp
+  octomap_engine.cpp
+  discretize.cpp
   serial_stage.cpp
   update_sort.cpp)

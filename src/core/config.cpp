@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <octoray/config.hpp>
+#include <octoray/key.hpp>
 
 #include "core/value_checks.hpp"
 
@@ -21,6 +22,22 @@ void check_probability_pair(const char* low_field, double low, const char* high_
                                        high_field + " <= 1 (got " + number_text(low) + " " + number_text(high) + ")");
 }
 
+void check_bbx(const BoundingBox& box, double resolution_m) {
+  const char* axes = "xyz";
+  for (int i = 0; i < 3; ++i) {
+    const std::string axis(1, axes[i]);
+    detail::check_finite("bbx", box.min_m[i]);
+    detail::check_finite("bbx", box.max_m[i]);
+    if (!(box.min_m[i] <= box.max_m[i]))
+      throw InvalidConfig("bbx", "bbx: min " + axis + " " + detail::number_text(box.min_m[i]) + " is above max " + axis + " " +
+                                     detail::number_text(box.max_m[i]));
+    for (float corner : {box.min_m[i], box.max_m[i]})
+      if (!coord_to_key(corner, 1.0 / resolution_m))
+        throw InvalidConfig("bbx", "bbx: " + axis + " " + detail::number_text(corner) + " lies outside the key range at " +
+                                       detail::number_text(resolution_m) + " m");
+  }
+}
+
 }  // namespace
 
 void validate(const MapConfig& config) {
@@ -29,6 +46,7 @@ void validate(const MapConfig& config) {
   check_probability_pair("clamp_min", config.clamp_min, "clamp_max", config.clamp_max);
   check_probability_pair("prob_miss", config.prob_miss, "prob_hit", config.prob_hit);
   detail::check_within("occupancy_threshold", config.occupancy_threshold, 0.0, 1.0);
+  if (config.bbx) check_bbx(*config.bbx, config.resolution_m);
 }
 
 float logodds(double probability) {
