@@ -16,4 +16,6 @@ cmake --build "$build_dir" -j "$jobs"
 # Leaks count as failures; a report names its source line and aborts the test.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# The Vulkan driver's own leaks (see the file) would fail every test that touches lavapipe.
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan-suppressions.txt:print_suppressions=0"
 ctest --test-dir "$build_dir" -LE long --output-on-failure -j "$jobs" "$@"
