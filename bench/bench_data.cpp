@@ -2,6 +2,7 @@
 #include "bench_data.hpp"
 
 #include <octoray/io.hpp>
+#include <octoray/mapper.hpp>
 
 #include <malloc.h>
 
@@ -27,6 +28,15 @@ MapConfig config_at(double resolution_m, double max_range_m) {
   config.resolution_m = resolution_m;
   config.max_range_m = max_range_m;
   return config;
+}
+
+const Octree& ouster_map_10cm() {
+  static const Octree tree = [] {
+    Mapper mapper(config_at(0.1, 30.0), MapperOptions{Backend::tbb, 0});
+    for (const Scan& scan : ouster_scans()) mapper.insert(scan);
+    return mapper.tree();
+  }();
+  return tree;
 }
 
 }  // namespace octoray::bench

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <octoray/config.hpp>
+#include <octoray/octree.hpp>
 #include <octoray/scan.hpp>
 
 #include <cstddef>
@@ -18,5 +19,9 @@ const std::vector<Scan>& ouster_scans();
 std::size_t heap_bytes_in_use();
 
 MapConfig config_at(double resolution_m, double max_range_m);
+
+/// The Ouster scans mapped once per process (tbb, all cores) at 0.1 m with 30 m max range:
+/// the map the conversion and ray-casting benchmarks work on.
+const Octree& ouster_map_10cm();
 
 }  // namespace octoray::bench

@@ -20,16 +20,6 @@ namespace octoray::bench {
 namespace {
 
 constexpr double kResolution = 0.1;
-constexpr double kMaxRange = 30.0;
-
-const Octree& ouster_map() {
-  static const Octree tree = [] {
-    Mapper mapper(config_at(kResolution, kMaxRange), MapperOptions{Backend::tbb, 0});
-    for (const Scan& scan : ouster_scans()) mapper.insert(scan);
-    return mapper.tree();
-  }();
-  return tree;
-}
 
 // Arguments: threads (a task arena of that many, the copy's parallel work runs in it) and
 // "cold": 1 gives memory freed after each copy back to the system, so the next copy pays
@@ -39,12 +29,12 @@ void release_freed_memory(const benchmark::State& state) {
 }
 
 void set_counters(benchmark::State& state) {
-  state.counters["nodes/s"] = benchmark::Counter(static_cast<double>(ouster_map().node_count()),
+  state.counters["nodes/s"] = benchmark::Counter(static_cast<double>(ouster_map_10cm().node_count()),
                                                  benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_ToOctomap(benchmark::State& state) {
-  const Octree& tree = ouster_map();
+  const Octree& tree = ouster_map_10cm();
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     std::unique_ptr<octomap::OcTree> copy;
@@ -72,7 +62,7 @@ std::unique_ptr<octomap::OcTree> read_by_octomap(const Octree& tree) {
 }
 
 void BM_FromOctomap(benchmark::State& state) {
-  const std::unique_ptr<octomap::OcTree> source = read_by_octomap(ouster_map());
+  const std::unique_ptr<octomap::OcTree> source = read_by_octomap(ouster_map_10cm());
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   for (auto _ : state) {
     Octree copy(kResolution, LogOddsParams{});
@@ -87,7 +77,7 @@ void BM_FromOctomap(benchmark::State& state) {
 }
 
 void BM_OctoMapCopy(benchmark::State& state) {
-  const std::unique_ptr<octomap::OcTree> source = read_by_octomap(ouster_map());
+  const std::unique_ptr<octomap::OcTree> source = read_by_octomap(ouster_map_10cm());
   for (auto _ : state) {
     auto copy = std::make_unique<octomap::OcTree>(*source);
     benchmark::DoNotOptimize(copy->size());

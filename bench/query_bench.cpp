@@ -24,17 +24,8 @@ constexpr double kResolution = 0.1;
 constexpr double kMaxRange = 30.0;
 constexpr std::size_t kRays = 1000000;
 
-const Octree& ouster_map() {
-  static const Octree tree = [] {
-    Mapper mapper(config_at(kResolution, kMaxRange), MapperOptions{Backend::tbb, 0});
-    for (const Scan& scan : ouster_scans()) mapper.insert(scan);
-    return mapper.tree();
-  }();
-  return tree;
-}
-
 const octomap::OcTree& ouster_octomap() {
-  static const auto tree = ouster_map().to_octomap();
+  static const auto tree = ouster_map_10cm().to_octomap();
   return *tree;
 }
 
@@ -70,7 +61,7 @@ void set_counters(benchmark::State& state, std::size_t count, std::size_t hits) 
 void check_same_answers(std::size_t count) {
   static bool checked = false;
   if (checked) return;
-  const auto hits = ouster_map().cast_rays(std::span(rays()).first(count), false, kMaxRange);
+  const auto hits = ouster_map_10cm().cast_rays(std::span(rays()).first(count), false, kMaxRange);
   for (std::size_t i = 0; i < count; ++i) {
     const Ray& ray = rays()[i];
     octomap::point3d end;
@@ -100,7 +91,7 @@ void BM_OctoMapCastRay(benchmark::State& state) {
 
 void BM_OctorayCastRay(benchmark::State& state) {
   const auto count = static_cast<std::size_t>(state.range(0));
-  const Octree& tree = ouster_map();
+  const Octree& tree = ouster_map_10cm();
   std::size_t hits = 0;
   for (auto _ : state) {
     hits = 0;
@@ -112,7 +103,7 @@ void BM_OctorayCastRay(benchmark::State& state) {
 
 void BM_OctorayCastRays(benchmark::State& state) {
   const auto count = static_cast<std::size_t>(state.range(0));
-  const Octree& tree = ouster_map();
+  const Octree& tree = ouster_map_10cm();
   RayCaster caster(static_cast<int>(state.range(1)));
   std::vector<RayHit> hits;
   for (auto _ : state) {
