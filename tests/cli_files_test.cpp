@@ -152,9 +152,12 @@ TEST(CliFiles, AMissingInputIsReportedBeforeAnyScanIsMapped) {
 TEST(CliFiles, InterruptKeepsTheOutputAndWritesTheMapSoFarBesideIt) {
   ScratchDir dir;
   write_text(dir / "k.bt", "a complete map of an earlier run");
-  const pid_t pid = spawn_octoray({"map", ouster_graph(), ouster_graph(), ouster_graph(), ouster_graph(), "-o",
-                                   dir / "k.bt", "--resolution", "0.2", "--max-range", "30"},
-                                  (dir.path().parent_path() / (dir.path().filename().string() + ".err")).string());
+  // 60 scans: about 5 s on a quiet 2-core machine, so the run is still mapping when the signal comes.
+  std::vector<std::string> args{"map"};
+  for (int graphs = 0; graphs < 20; ++graphs) args.push_back(ouster_graph());
+  args.insert(args.end(), {"-o", dir / "k.bt", "--resolution", "0.2", "--max-range", "30"});
+  const pid_t pid =
+      spawn_octoray(args, (dir.path().parent_path() / (dir.path().filename().string() + ".err")).string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const auto signalled = std::chrono::steady_clock::now();
   kill(pid, SIGINT);
