@@ -81,8 +81,9 @@ using StampedStep = std::function<void(octomap::OcTreeStamped&, bool accelerated
 
 /// OcTreeStamped stamps each updated node with time(NULL): the trees can only be equal
 /// when each run stays within one second. The accelerated run's second is renamed to the
-/// reference run's; a sequence in which a run crossed a second is started again. (The
-/// trees are rebuilt, not copied: OctoMap's tree copy slices derived nodes.)
+/// reference run's; a sequence in which a run crossed a second is started again, so the
+/// steps are kept small enough to fit in a second on a loaded machine. (The trees are
+/// rebuilt, not copied: OctoMap's tree copy slices derived nodes.)
 void expect_same_stamped(const std::vector<StampedStep>& steps) {
   for (int attempt = 0; attempt < 10; ++attempt) {
     octomap::OcTreeStamped expected(kResolution), actual(kResolution);
@@ -117,16 +118,16 @@ TEST_P(OctomapBackendTypesTest, OcTreeStampedTimestamps) {
   for (bool lazy : {false, true}) {
     expect_same_stamped({[&](octomap::OcTreeStamped& t, bool accelerated) {
       if (accelerated)
-        backend.insert_point_cloud(t, cloud_of(1, 40), origin_of(1), 10.0, lazy);
+        backend.insert_point_cloud(t, cloud_of(1, 400), origin_of(1), 10.0, lazy);
       else
-        t.insertPointCloud(cloud_of(1, 40), origin_of(1), 10.0, lazy);
+        t.insertPointCloud(cloud_of(1, 400), origin_of(1), 10.0, lazy);
     }});
   }
   expect_same_stamped({[&](octomap::OcTreeStamped& t, bool accelerated) {
     if (accelerated)
-      backend.insert_point_cloud_rays(t, cloud_of(2, 400), origin_of(2));
+      backend.insert_point_cloud_rays(t, cloud_of(2, 4000), origin_of(2));
     else
-      t.insertPointCloudRays(cloud_of(2, 400), origin_of(2));
+      t.insertPointCloudRays(cloud_of(2, 4000), origin_of(2));
   }});
 }
 
