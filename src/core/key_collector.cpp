@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "core/key_collector.hpp"
 
+#include "core/huge_pages.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <numeric>
@@ -107,6 +109,7 @@ void KeyCollector::extract_sorted(std::vector<VoxelUpdate>& out) const {
   std::size_t count = 0;
   for (std::size_t i = 0; i < brick_count_; ++i) count += brick_update_count(brick(i));
   const std::size_t first = out.size();
+  reserve_with_huge_pages(out, first + count);
   out.resize(first + count);
   VoxelUpdate* end = out.data() + first;
   for (uint32_t index : order) end = emit_brick_updates(codes[index], brick(index), end);

@@ -4,6 +4,8 @@
 
 #include <octoray/octree.hpp>
 
+#include "core/huge_pages.hpp"
+
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -21,12 +23,14 @@ struct Node {
 
 /// Blocks of 8 sibling nodes with a mask of which siblings exist; freed blocks are reused.
 /// Blocks live in chunks of a fixed size: growing copies at most the first chunk, never
-/// the whole tree, and a small tree keeps a small chunk.
+/// the whole tree, and a small tree keeps a small chunk. A full chunk is one huge page.
 struct Arena {
-  static constexpr uint32_t kChunkShift = 12;  ///< 4096 blocks = 256 KiB a chunk
+  static constexpr uint32_t kChunkShift = 15;  ///< 32768 blocks = 2 MiB a chunk
   static constexpr uint32_t kChunkBlocks = 1u << kChunkShift;
+  using Chunk = std::vector<Node, HugePageAllocator<Node>>;
+  static_assert(kChunkBlocks * 8 * sizeof(Node) == kHugePageBytes);
 
-  std::vector<std::vector<Node>> chunks;
+  std::vector<Chunk> chunks;
   std::vector<uint8_t> masks;
   std::vector<uint32_t> free_blocks;
 
@@ -62,7 +66,7 @@ struct Arena {
     free_blocks.push_back(block);
   }
   std::size_t memory_bytes() const {
-    std::size_t bytes = chunks.capacity() * sizeof(std::vector<Node>) + masks.capacity() +
+    std::size_t bytes = chunks.capacity() * sizeof(Chunk) + masks.capacity() +
                         free_blocks.capacity() * sizeof(uint32_t);
     for (const auto& chunk : chunks) bytes += chunk.capacity() * sizeof(Node);
     return bytes;

@@ -5,6 +5,7 @@
 // it runs in the stage's own task arena, so its thread count leaves other work alone.
 #include "tbb/tbb_stage.hpp"
 
+#include "core/huge_pages.hpp"
 #include "core/key_collector.hpp"
 #include "core/ray_lanes.hpp"
 
@@ -89,6 +90,7 @@ class TbbStage final : public UpdateStage {
       offsets[c + 1] = count;
     });
     for (std::size_t c = 0; c < chunk_count; ++c) offsets[c + 1] += offsets[c];
+    reserve_with_huge_pages(out.updates, offsets[chunk_count]);
     out.updates.resize(offsets[chunk_count]);
     tbb::parallel_for(std::size_t{0}, chunk_count, [&](std::size_t c) {
       VoxelUpdate* end = out.updates.data() + offsets[c];

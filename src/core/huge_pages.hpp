@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Transparent huge pages for the few large buffers a scan fills: the octree's node chunks
+// and the per-scan update list. A fresh process touches them page by page, and at 4 KiB a
+// page the first scans of `octoray map` spent as long in page faults as in traversal
+// (65,000 faults at Ouster 0.1 m). Linux's default THP mode is `madvise`, so they must be
+// asked for; elsewhere the advice is a no-op.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <new>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace octoray::detail {
+
+inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+
+/// Asks the kernel to back the whole huge pages inside [data, data + bytes) with huge
+/// pages. Only pages not touched yet benefit, so call it before the first write.
+inline void advise_huge_pages(void* data, std::size_t bytes) {
+#if defined(MADV_HUGEPAGE)
+  const auto begin = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t first = (begin + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
+  const std::uintptr_t last = (begin + bytes) & ~(kHugePageBytes - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);  // advice only
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+/// Gives `v` room for `count` elements, in memory advised for huge pages when it is large.
+template <class T>
+void reserve_with_huge_pages(std::vector<T>& v, std::size_t count) {
+  if (v.capacity() >= count) return;
+  std::vector<T> fresh;
+  fresh.reserve(count);
+  advise_huge_pages(fresh.data(), count * sizeof(T));
+  fresh.insert(fresh.end(), v.begin(), v.end());
+  v.swap(fresh);
+}
+
+/// std::allocator, except that blocks of a huge page or more start on a huge page and are
+/// advised for them, so a block of whole huge pages is all huge pages.
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}  // NOLINT: rebinding, as std::allocator
+
+  T* allocate(std::size_t count) {
+    const std::size_t bytes = count * sizeof(T);
+    if (bytes < kHugePageBytes) return std::allocator<T>().allocate(count);
+    void* data = ::operator new(bytes, std::align_val_t(kHugePageBytes));
+    advise_huge_pages(data, bytes);
+    return static_cast<T*>(data);
+  }
+  void deallocate(T* data, std::size_t count) {
+    if (count * sizeof(T) < kHugePageBytes) return std::allocator<T>().deallocate(data, count);
+    ::operator delete(data, std::align_val_t(kHugePageBytes));
+  }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const {
+    return true;
+  }
+};
+
+}  // namespace octoray::detail
