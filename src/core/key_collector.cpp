@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "core/key_collector.hpp"
 
-#include "core/huge_pages.hpp"
-
 #include <algorithm>
 #include <bit>
 #include <numeric>
@@ -53,7 +51,7 @@ uint32_t KeyCollector::find_or_insert(uint64_t packed) {
       slot_brick_[slot] = index;
       brick_packed_.push_back(packed);
       if (brick_count_ == brick_chunks_.size() * kChunkBricks)
-        brick_chunks_.push_back(std::make_unique<Brick[]>(kChunkBricks));
+        brick_chunks_.emplace_back(kChunkBricks);
       brick_ref(brick_count_++) = Brick{};  // a chunk kept from an earlier scan holds old bits
       if (2 * brick_count_ > slots_.size()) grow();  // keep the load under one half
       return index;
@@ -63,6 +61,10 @@ uint32_t KeyCollector::find_or_insert(uint64_t packed) {
 
 void KeyCollector::grow() {
   const std::size_t size = slots_.size() * 2;
+  slots_.clear();
+  slot_brick_.clear();
+  reserve_with_huge_pages(slots_, size);
+  reserve_with_huge_pages(slot_brick_, size);
   slots_.assign(size, 0);
   slot_brick_.assign(size, 0);
   const std::size_t mask = size - 1;

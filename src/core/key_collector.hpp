@@ -5,11 +5,11 @@
 // order yields the scan's updates already sorted and unique, occupied winning.
 #pragma once
 
+#include "core/huge_pages.hpp"
 #include "core/octree_update.hpp"
 
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <span>
 #include <vector>
 
@@ -96,8 +96,9 @@ class KeyCollector {
   std::vector<uint64_t> slots_;  ///< packed brick coordinates + 1 (0 = empty)
   std::vector<uint32_t> slot_brick_;
   std::vector<uint64_t> brick_packed_;
-  static constexpr std::size_t kChunkBricks = 1024;  ///< 128 KiB a chunk
-  std::vector<std::unique_ptr<Brick[]>> brick_chunks_;  ///< kept by clear(), for the next scan
+  static constexpr std::size_t kChunkBricks = kHugePageBytes / sizeof(Brick);  ///< 16384 bricks
+  /// Kept by clear(), for the next scan; a chunk is one huge page.
+  std::vector<std::vector<Brick, HugePageAllocator<Brick>>> brick_chunks_;
   std::size_t brick_count_ = 0;
   uint64_t last_packed_ = ~uint64_t{0};
   uint32_t last_index_ = 0;
