@@ -22,6 +22,7 @@ if(OCTORAY_WITH_VULKAN)
 endif()
 add_subdirectory(mls)
 add_subdirectory(sim)
+add_subdirectory(localization)
 
 install(TARGETS octoray EXPORT octorayTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -24,6 +24,8 @@ add_executable(octoray_cli
   compare_command.cpp
   devices_command.cpp
   simulate_command.cpp
+  localize_command.cpp
+  localize_report.cpp
   bench_command.cpp
   tree_diff.cpp)
 set_target_properties(octoray_cli PROPERTIES OUTPUT_NAME octoray)

@@ -98,7 +98,8 @@ void check_output(const std::filesystem::path& output, std::initializer_list<con
 const std::string& help_footer() {
   static const std::string text =
       "Exit codes: 0 success; 1 compare: the trees differ, bench: a map differs from OctoMap's; 2 bad "
-      "arguments, bad input or a failed write (one line 'octoray: ...' names the file); 128+N stopped by signal N "
+      "arguments, bad input or a failed write (one line 'octoray: ...' names the file); 3 localize: the filter "
+      "diverged; 128+N stopped by signal N "
       "(130 Ctrl-C, 143 SIGTERM).\n"
       "Inputs: regular files only (no FIFOs or devices), all checked before the first scan is mapped. .graph "
       "and KITTI .bin scans carry their poses: a .bin named by its scan number (000003.bin) takes line 3 "

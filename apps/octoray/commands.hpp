@@ -14,6 +14,7 @@ namespace octoray::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitDiffers = 1;   ///< compare: the trees differ; bench: a map differs from OctoMap's
 inline constexpr int kExitBadInput = 2;  ///< bad input, bad arguments or a failed write
+inline constexpr int kExitDiverged = 3;  ///< localize: the map does not explain the scans
 
 /// Adds `map` to `app`; the callback runs the command and sets `exit_code`.
 void add_map_command(CLI::App& app, int& exit_code);
@@ -27,6 +28,7 @@ void add_device_option(CLI::App& command, int& device_index);
 std::vector<std::string> backend_choices();
 void add_simulate_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
+void add_localize_command(CLI::App& app, int& exit_code);
 
 /// Runs one subcommand's body and returns its exit code. This is the one place an
 /// error is reported: any exception becomes the line "octoray: <what>" on stderr and

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   octoray::cli::add_mls_command(app, exit_code);
   octoray::cli::add_simulate_command(app, exit_code);
   octoray::cli::add_bench_command(app, exit_code);
+  octoray::cli::add_localize_command(app, exit_code);
   octoray::cli::add_help_footers(app);
   try {
     app.parse(argc, argv);

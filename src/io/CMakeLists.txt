@@ -2,6 +2,7 @@ target_sources(octoray PRIVATE
   atomic_file.cpp
   binary_file.cpp
   binary_tree_body.cpp
+  graph_nodes.cpp
   graph_reader.cpp
   input_file.cpp
   kitti_reader.cpp
