@@ -124,3 +124,6 @@ if(OCTORAY_WITH_VULKAN)
 endif()
 gtest_discover_tests(octomap_backend_test TEST_FILTER "-*Long*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 gtest_discover_tests(octomap_backend_test TEST_FILTER "*Long*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
+
+# 6D localization on simulated logs in geb079.bt and a staircase.
+octoray_add_test(localization_test localization_test.cpp)

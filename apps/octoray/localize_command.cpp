@@ -8,7 +8,6 @@
 
 #include "core/clock.hpp"
 #include "io/atomic_file.hpp"
-#include "sim/random.hpp"
 
 #include <octoray/io.hpp>
 #include <octoray/localization.hpp>
@@ -42,6 +41,7 @@ const OptionNames kLocalizeOptions{
     {"threads", "--threads"},
     {"beam.max_range_m", "--max-range"},
     {"beam.hit_sigma_m", "--hit-sigma"},
+    {"likelihood_exponent", "--likelihood-exponent"},
     {"odometry.translation_m", "--odometry-noise"},
     {"odometry.rotation_rad", "--odometry-noise"},
     {"odometry.translation_fraction", "--odometry-noise"},
@@ -69,24 +69,6 @@ Eigen::Isometry3d initial_pose(const LocalizeArgs& args, const LocalizationScan&
   start.translation() += Eigen::Vector3d(d[0], d[1], d[2]);
   start.linear() = start.linear() * pose_from_xyz_rpy(Eigen::Vector3d::Zero(), {radians(d[3]), radians(d[4]), radians(d[5])}).linear();
   return start;
-}
-
-/// The odometry the filter sees: each step of the .graph's poses with Gaussian noise
-/// (seeded from --seed), for studies of how much odometry error the filter absorbs.
-std::vector<Eigen::Isometry3d> perturbed_odometry(const std::vector<LocalizationScan>& scans, double sigma_m,
-                                                  double sigma_rad, std::uint64_t seed) {
-  std::vector<Eigen::Isometry3d> odometry{scans.front().T_world_sensor_odometry};
-  std::mt19937_64 random(seed ^ 0x6f646f6d65747279ULL);  // "odometry": not the filter's streams
-  const auto normal = [&] { return detail::standard_normal(random); };
-  for (std::size_t i = 1; i < scans.size(); ++i) {
-    Eigen::Isometry3d step = scans[i - 1].T_world_sensor_odometry.inverse() * scans[i].T_world_sensor_odometry;
-    const Eigen::Vector3d dt(normal(), normal(), normal());
-    const Eigen::Vector3d dr(normal(), normal(), normal());
-    step.translation() += sigma_m * dt;
-    step.linear() = step.linear() * pose_from_xyz_rpy(Eigen::Vector3d::Zero(), sigma_rad * dr).linear();
-    odometry.push_back(odometry.back() * step);
-  }
-  return odometry;
 }
 
 void check_map(const Octree& map, const std::filesystem::path& path) {
@@ -126,8 +108,8 @@ int run_localize(LocalizeArgs args) {
   std::vector<Eigen::Isometry3d> truth;
   for (const LocalizationScan& scan : scans) truth.push_back(scan.T_world_sensor_odometry);
   if (!args.perturb_odometry.empty()) {
-    const std::vector<Eigen::Isometry3d> odometry = perturbed_odometry(
-        scans, args.perturb_odometry[0], radians(args.perturb_odometry[1]), args.filter.seed);
+    const std::vector<Eigen::Isometry3d> odometry =
+        perturb_odometry(truth, args.perturb_odometry[0], radians(args.perturb_odometry[1]), args.filter.seed);
     for (std::size_t i = 0; i < scans.size(); ++i) scans[i].T_world_sensor_odometry = odometry[i];
   }
 
@@ -198,6 +180,10 @@ void add_localize_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--hit-sigma", args->filter.beam.hit_sigma_m, "Beam model: sigma of a hit's range (m)")
       ->check(positive_number())
+      ->capture_default_str();
+  cmd->add_option("--likelihood-exponent", args->filter.likelihood_exponent,
+                  "Scale of a scan's log-likelihood in (0, 1]: beams are not independent")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--min-inliers", args->divergence.min_inlier_fraction,
                   "Diverged when the best particle explains fewer beams than this fraction...")

@@ -22,25 +22,6 @@ void write_tum_trajectory(std::ostream& out, const std::vector<Eigen::Isometry3d
   }
 }
 
-DivergenceVerdict judge_divergence(const std::vector<LocalizationStep>& steps, const DivergenceRule& rule) {
-  DivergenceVerdict verdict;
-  int run = 0;
-  for (std::size_t i = 0; i < steps.size(); ++i) {
-    if (steps[i].beams_used == 0) continue;  // a scan without beams says nothing
-    const double fraction = steps[i].best_inlier_fraction;
-    if (fraction < verdict.lowest_fraction) {
-      verdict.lowest_fraction = fraction;
-      verdict.lowest_scan = static_cast<int>(i);
-    }
-    run = fraction < rule.min_inlier_fraction ? run + 1 : 0;
-    if (run == rule.lost_scans && !verdict.diverged) {
-      verdict.diverged = true;
-      verdict.first_lost_scan = static_cast<int>(i) - rule.lost_scans + 1;
-    }
-  }
-  return verdict;
-}
-
 void print_divergence(std::ostream& out, const DivergenceVerdict& verdict, const DivergenceRule& rule) {
   const auto percent = [](double fraction) { return static_cast<int>(fraction * 100.0 + 0.5); };
   if (verdict.diverged)

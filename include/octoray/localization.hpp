@@ -64,6 +64,11 @@ struct LocalizationOptions {
   int beams = 100;  ///< per scan, picked evenly over the scan's points
   OdometryNoise odometry;
   BeamModel beam;
+  /// A scan's log-likelihood is scaled by this, in (0, 1], before it weighs a particle:
+  /// neighbouring beams hit the same surfaces and are far from independent, and treating
+  /// them as independent makes one particle take all the weight every scan (Probabilistic
+  /// Robotics 6.3 and 6.4 discuss the overconfidence).
+  double likelihood_exponent = 0.1;
   /// Resample when the effective sample size 1 / sum(w^2) falls below this fraction of
   /// the particles.
   double resample_below_neff_fraction = 0.5;
@@ -74,9 +79,15 @@ struct LocalizationOptions {
   int threads = 0;  ///< ray-casting threads; 0: all cores. The result does not depend on it.
 };
 
+/// @brief Noisy odometry for studies and tests: each step between consecutive poses of
+/// `truth` gets Gaussian noise (sigma_m on each axis of its translation, sigma_rad on roll,
+/// pitch and yaw), and the steps are chained from truth's first pose. Deterministic for a seed.
+std::vector<Eigen::Isometry3d> perturb_odometry(const std::vector<Eigen::Isometry3d>& truth, double sigma_m,
+                                                double sigma_rad, std::uint64_t seed);
+
 /// @brief Checks particles >= 1, beams >= 1, every noise, sigma and weight finite and >= 0,
 /// hit_sigma_m, max_range_m, short_rate_per_m, inlier_sigmas > 0, some weight > 0,
-/// 0 <= resample_below_neff_fraction <= 1. @throws InvalidConfig naming the field.
+/// 0 < likelihood_exponent <= 1, 0 <= resample_below_neff_fraction <= 1. @throws InvalidConfig naming the field.
 void validate(const LocalizationOptions& options);
 /// @brief Checks every sigma finite and >= 0. @throws InvalidConfig naming the field.
 void validate(const InitialSpread& spread);
@@ -122,6 +133,24 @@ class ParticleFilter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// @brief The filter is lost at a scan whose most likely particle explains fewer than
+/// `min_inlier_fraction` of its beams; it diverged when that lasts `lost_scans` scans.
+struct DivergenceRule {
+  double min_inlier_fraction = 0.5;
+  int lost_scans = 3;
+};
+
+/// @brief Whether the filter diverged, and the worst scan.
+struct DivergenceVerdict {
+  bool diverged = false;
+  int first_lost_scan = -1;      ///< where the run of lost scans that decided it starts
+  double lowest_fraction = 1.0;  ///< best_inlier_fraction, lowest over all scans with beams
+  int lowest_scan = -1;
+};
+
+/// @brief Applies `rule` to the steps of one run (scans without beams are passed over).
+DivergenceVerdict judge_divergence(const std::vector<LocalizationStep>& steps, const DivergenceRule& rule);
 
 /// @brief Pose errors of an estimate against ground truth, per step and RMS over the steps
 /// from `skip_steps` on (the filter's convergence is left out).

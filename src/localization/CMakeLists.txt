@@ -1,5 +1,6 @@
 target_sources(octoray PRIVATE
   beam_model.cpp
+  divergence.cpp
   localization_config.cpp
   localization_scans.cpp
   motion_model.cpp

@@ -40,6 +40,9 @@ void validate(const LocalizationOptions& options) {
   detail::check_positive("beam.hit_sigma_m", beam.hit_sigma_m);
   detail::check_positive("beam.short_rate_per_m", beam.short_rate_per_m);
   detail::check_positive("beam.max_range_m", beam.max_range_m);
+  detail::check_within("likelihood_exponent", options.likelihood_exponent, 0.0, 1.0);
+  if (options.likelihood_exponent == 0.0)
+    throw InvalidConfig("likelihood_exponent", "likelihood_exponent must be positive (got 0)");
   detail::check_within("resample_below_neff_fraction", options.resample_below_neff_fraction, 0.0, 1.0);
   detail::check_positive("inlier_sigmas", options.inlier_sigmas);
   if (options.threads < 0)

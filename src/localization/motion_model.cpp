@@ -2,21 +2,20 @@
 // Odometry noise grows with the step (Probabilistic Robotics' odometry model, here in 6D
 // and per axis): a robot that stands still gets only the constant part, which keeps the
 // cloud from collapsing to one pose after resampling.
+#include <octoray/localization.hpp>
+
 #include "localization/motion_model.hpp"
 #include "localization/particle_random.hpp"
 
 namespace octoray::detail {
 
-namespace {
-
 Eigen::Vector3d normal3(ParticleRandom& random) {
+  // Three statements, so the draws are taken in x, y, z order on every compiler.
   const double x = random.normal();
   const double y = random.normal();
   const double z = random.normal();
   return {x, y, z};
 }
-
-}  // namespace
 
 Eigen::Matrix3d small_rotation(const Eigen::Vector3d& rpy) {
   return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
@@ -54,3 +53,22 @@ void apply_odometry(std::vector<Eigen::Isometry3d>& poses, const Eigen::Isometry
 }
 
 }  // namespace octoray::detail
+
+namespace octoray {
+
+std::vector<Eigen::Isometry3d> perturb_odometry(const std::vector<Eigen::Isometry3d>& truth, double sigma_m,
+                                                double sigma_rad, std::uint64_t seed) {
+  std::vector<Eigen::Isometry3d> odometry;
+  if (truth.empty()) return odometry;
+  odometry.push_back(truth.front());
+  for (std::size_t i = 1; i < truth.size(); ++i) {
+    detail::ParticleRandom random(seed, detail::RandomPurpose::odometry_perturbation, i, 0);
+    Eigen::Isometry3d step = truth[i - 1].inverse() * truth[i];
+    step.translation() += sigma_m * detail::normal3(random);
+    step.linear() = step.linear() * detail::small_rotation(sigma_rad * detail::normal3(random));
+    odometry.push_back(odometry.back() * step);
+  }
+  return odometry;
+}
+
+}  // namespace octoray

@@ -94,7 +94,9 @@ LocalizationStep ParticleFilter::update(const LocalizationScan& scan) {
   std::size_t best = static_cast<std::size_t>(std::max_element(f.weights.begin(), f.weights.end()) - f.weights.begin());
   if (!beams.ranges_m.empty()) {
     f.sensor.score(f.poses, beams, f.scores);
-    detail::reweight(f.weights, f.scores.log_likelihood);
+    std::vector<double> tempered(f.scores.log_likelihood);
+    for (double& log_likelihood : tempered) log_likelihood *= f.options.likelihood_exponent;
+    detail::reweight(f.weights, tempered);
     best = static_cast<std::size_t>(
         std::max_element(f.scores.log_likelihood.begin(), f.scores.log_likelihood.end()) -
         f.scores.log_likelihood.begin());

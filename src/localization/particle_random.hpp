@@ -3,6 +3,8 @@
 // particle's draws never depend on which thread moved which other particle, or in what order.
 #pragma once
 
+#include <Eigen/Core>
+
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -10,7 +12,7 @@
 namespace octoray::detail {
 
 /// What a stream is drawn for; part of its seed so two purposes never share draws.
-enum class RandomPurpose : std::uint64_t { initial_cloud = 1, motion = 2, resampling = 3 };
+enum class RandomPurpose : std::uint64_t { initial_cloud = 1, motion = 2, resampling = 3, odometry_perturbation = 4 };
 
 /// SplitMix64 (Steele, Lea, Flood 2014): a 64-bit state that any key sets in O(1), unlike
 /// mt19937_64's 312 words, and whose output is fixed by its definition on every platform.
@@ -46,5 +48,8 @@ class ParticleRandom {
   }
   std::uint64_t state_ = 0;
 };
+
+/// Three standard normal values, drawn x first.
+Eigen::Vector3d normal3(ParticleRandom& random);
 
 }  // namespace octoray::detail
