@@ -161,7 +161,7 @@ void add_localize_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--initial-sigma", args->initial_sigma,
                   "Spread of the initial cloud SX SY SZ (m) SROLL SPITCH SYAW (deg); default 0.3 0.3 0.05 1.15 1.15 8.6")
       ->expected(6)
-      ->check(finite_number());
+      ->check(at_least(0));
   cmd->add_option("--particles", args->filter.particles, "Particles")->check(at_least(1))->capture_default_str();
   cmd->add_option("--beams", args->filter.beams, "Beams of each scan the filter weighs")
       ->check(at_least(1))
@@ -170,7 +170,7 @@ void add_localize_command(CLI::App& app, int& exit_code) {
                   "Motion noise per scan M DEG [FRACTION_T FRACTION_R]: sigma of each axis = M (DEG) + FRACTION x "
                   "the step; default 0.02 0.57 0.1 0.1")
       ->expected(2, 4)
-      ->check(finite_number());
+      ->check(at_least(0));
   cmd->add_option("--perturb-odometry", args->perturb_odometry,
                   "Add Gaussian noise M DEG to each odometry step before the filter sees it (studies, tests)")
       ->expected(2)
