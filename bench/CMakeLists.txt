@@ -33,3 +33,6 @@ target_compile_definitions(octoray_octomap_backend_bench PRIVATE OCTORAY_BENCH_D
 
 add_executable(octoray_bridge_bench bridge_bench.cpp)
 target_link_libraries(octoray_bridge_bench PRIVATE octoray_bench_data benchmark::benchmark)
+
+add_executable(octoray_localization_bench localization_bench.cpp)
+target_link_libraries(octoray_localization_bench PRIVATE octoray::octoray benchmark::benchmark)

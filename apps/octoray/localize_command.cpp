@@ -25,6 +25,7 @@ struct LocalizeArgs {
   std::filesystem::path map;
   std::filesystem::path scans;
   std::filesystem::path output;
+  std::filesystem::path truth_output;  // the .graph's own poses, when asked for
   std::vector<double> initial;         // X Y Z ROLL PITCH YAW (m, deg)
   std::vector<double> initial_offset;  // DX DY DZ DROLL DPITCH DYAW (m, deg)
   std::vector<double> initial_sigma;   // SX SY SZ SROLL SPITCH SYAW (m, deg)
@@ -99,6 +100,11 @@ int run_localize(LocalizeArgs args) {
     validate(spread);
   });
   check_output(args.output, {".txt", ".tum"}, {args.map, args.scans});
+  if (!args.truth_output.empty()) {
+    check_output(args.truth_output, {".txt", ".tum"}, {args.map, args.scans});
+    if (std::filesystem::absolute(args.truth_output) == std::filesystem::absolute(args.output))
+      throw std::invalid_argument("--truth-output: is also -o: give two files");
+  }
 
   std::vector<LocalizationScan> scans = read_localization_scans(args.scans);
   if (scans.empty()) throw IoError(args.scans.string() + ": holds no scans: nothing to localize");
@@ -124,6 +130,8 @@ int run_localize(LocalizeArgs args) {
   }
   const double filter_seconds = detail::seconds_since(filter_start);
   detail::write_atomically(args.output, [&](std::ostream& out) { write_tum_trajectory(out, estimate); });
+  if (!args.truth_output.empty())
+    detail::write_atomically(args.truth_output, [&](std::ostream& out) { write_tum_trajectory(out, truth); });
 
   std::size_t rays = 0;
   for (const LocalizationStep& step : steps) rays += static_cast<std::size_t>(step.beams_used) * args.filter.particles;
@@ -149,6 +157,7 @@ void add_localize_command(CLI::App& app, int& exit_code) {
   cmd->add_option("SCANS", args->scans, "Scans (.graph); its node poses are the odometry and the ground truth")
       ->required();
   cmd->add_option("-o,--output", args->output, "Trajectory (.txt or .tum): 't tx ty tz qx qy qz qw' a line")->required();
+  cmd->add_option("--truth-output", args->truth_output, "Also write the .graph's own poses (.txt or .tum), as -o");
   auto* initial = cmd->add_option("--initial", args->initial, "Initial pose X Y Z ROLL PITCH YAW (m, deg); "
                                                               "default: the first scan's own pose")
                       ->expected(6)
