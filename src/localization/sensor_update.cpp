@@ -37,7 +37,7 @@ void SensorUpdate::score(const std::vector<Eigen::Isometry3d>& poses, const Beam
     const Eigen::Matrix3f R = poses[i].linear().cast<float>();
     const Eigen::Vector3f origin_m = poses[i].translation().cast<float>();
     for (std::size_t b = 0; b < beam_count; ++b) {
-      Ray& ray = rays_[i * beam_count + b];
+      Ray& ray = rays_[b * poses.size() + i];
       ray.origin_m = origin_m;
       ray.direction = R * beams.directions_sensor[b];
     }
@@ -51,8 +51,8 @@ void SensorUpdate::score(const std::vector<Eigen::Isometry3d>& poses, const Beam
     double sum = 0.0;
     int inliers = 0;
     for (std::size_t b = 0; b < beam_count; ++b) {
-      const Ray& ray = rays_[i * beam_count + b];
-      const RayHit& hit = hits_[i * beam_count + b];
+      const Ray& ray = rays_[b * poses.size() + i];
+      const RayHit& hit = hits_[b * poses.size() + i];
       const double expected_m =
           hit.hit ? range_to_voxel_face(ray.origin_m, ray.direction.normalized(), hit.end_m, map_.resolution_m()) : max_m;
       sum += likelihood_.log_likelihood(beams.ranges_m[b], expected_m);
