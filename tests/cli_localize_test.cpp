@@ -74,7 +74,7 @@ TEST(CliLocalize, ConvergesFromAnOffStartAndIsTheSameOnOneOrTwoThreads) {
   const std::vector<std::string> off{"--initial-offset", "0.3", "0.4", "0", "0", "0", "10",
                                      "--perturb-odometry", "0.03", "1", "--seed", "5"};
   std::vector<std::string> one = off, two = off;
-  one.insert(one.end(), {"--threads", "1"});
+  one.insert(one.end(), {"--threads", "1", "--truth-output", dir / "truth.txt"});
   two.insert(two.end(), {"--threads", "2"});
   const CommandResult first = run_octoray(localize_args(kGeb079, graph, dir / "one.txt", one));
   ASSERT_EQ(first.exit_code, 0) << first.err;
@@ -89,6 +89,9 @@ TEST(CliLocalize, ConvergesFromAnOffStartAndIsTheSameOnOneOrTwoThreads) {
   EXPECT_EQ(line_count(bytes), 31);  // the header and one pose a scan
   EXPECT_EQ(bytes, file_bytes(dir / "two.txt"));
   EXPECT_EQ(bytes.find("\n0 "), bytes.find('\n'));  // scan indices from 0
+  const std::string truth = file_bytes(dir / "truth.txt");
+  EXPECT_EQ(line_count(truth), 31);
+  EXPECT_NE(truth, bytes);
 }
 
 TEST(CliLocalize, WrongMapIsReportedAsDivergence) {
