@@ -2,7 +2,7 @@
 // The localization's ray casting and one particle-filter update in Debian's geb079.bt
 // (0.08 m): 500 particles x 100 beams of a simulated 32 x 360 LiDAR, max range 15 m.
 // BM_SerialCastRay is Octree::cast_ray in a loop; BM_RayCasterCast the same rays through
-// RayCaster on 1 and 2 threads; BM_FilterUpdate one ParticleFilter::update (motion,
+// RayCaster on 1 and 2 threads, each in two orders; BM_FilterUpdate one ParticleFilter::update (motion,
 // 50 000 casts, weights, resampling). Counters: rays_per_s, s_per_update.
 #include <octoray/io.hpp>
 #include <octoray/localization.hpp>
@@ -60,9 +60,10 @@ const Log& log() {
 }
 
 /// The rays of one update: 100 beams of the first scan from 500 poses around its pose
-/// (0.1 m, 2 degrees), as a tracking filter's cloud is spread.
-const std::vector<Ray>& update_rays() {
-  static const std::vector<Ray> rays = [] {
+/// (0.1 m, 2 degrees), as a tracking filter's cloud is spread; particle by particle, or beam
+/// by beam as the filter casts them (neighbouring rays then walk nearly the same voxels).
+const std::vector<Ray>& update_rays(bool beam_major = false) {
+  static const std::vector<Ray> particle_major = [] {
     const LocalizationScan& scan = log().scans.front();
     std::mt19937_64 rng(1);
     std::normal_distribution<double> normal(0.0, 1.0);
@@ -78,7 +79,13 @@ const std::vector<Ray>& update_rays() {
     }
     return out;
   }();
-  return rays;
+  static const std::vector<Ray> by_beam = [] {
+    std::vector<Ray> out;
+    for (int b = 0; b < kBeams; ++b)
+      for (int i = 0; i < kParticles; ++i) out.push_back(particle_major[static_cast<std::size_t>(i * kBeams + b)]);
+    return out;
+  }();
+  return beam_major ? by_beam : particle_major;
 }
 
 void set_ray_counters(benchmark::State& state, std::size_t rays) {
@@ -88,7 +95,7 @@ void set_ray_counters(benchmark::State& state, std::size_t rays) {
 
 void BM_SerialCastRay(benchmark::State& state) {
   const Octree& tree = world();
-  const std::vector<Ray>& rays = update_rays();
+  const std::vector<Ray>& rays = update_rays(state.range(0) == 1);
   for (auto _ : state) {
     std::size_t hits = 0;
     for (const Ray& ray : rays) hits += tree.cast_ray(ray.origin_m, ray.direction, true, kMaxRange).hit;
@@ -99,7 +106,7 @@ void BM_SerialCastRay(benchmark::State& state) {
 
 void BM_RayCasterCast(benchmark::State& state) {
   const Octree& tree = world();
-  const std::vector<Ray>& rays = update_rays();
+  const std::vector<Ray>& rays = update_rays(state.range(1) == 1);
   RayCaster caster(static_cast<int>(state.range(0)));
   std::vector<RayHit> hits;
   for (auto _ : state) {
@@ -130,8 +137,9 @@ void BM_FilterUpdate(benchmark::State& state) {
                                                                benchmark::Counter::kInvert);
 }
 
-BENCHMARK(BM_SerialCastRay)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_RayCasterCast)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arguments: [threads,] ray order (0 particle by particle, 1 beam by beam).
+BENCHMARK(BM_SerialCastRay)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RayCasterCast)->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FilterUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
