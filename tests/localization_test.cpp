@@ -204,6 +204,25 @@ TEST(Localization, SameSeedSamePosesOnOneOrTwoThreads) {
   EXPECT_TRUE(differs_with_seed);
 }
 
+TEST(Localization, AScanWithoutPointsOnlyMovesTheParticles) {
+  const Octree world = staircase();
+  LocalizationOptions options = test_options();
+  options.odometry = OdometryNoise{0.0, 0.0, 0.0, 0.0};  // exact steps: the cloud moves rigidly
+  ParticleFilter filter(world, options);
+  const Eigen::Isometry3d start = pose_from_xyz_rpy({-1.0, 0.0, 1.0}, {0.0, 0.0, 0.0});
+  filter.initialize(start, InitialSpread{});
+  const std::vector<Eigen::Isometry3d> before = filter.poses();
+  const std::vector<double> weights = filter.weights();
+  filter.update(LocalizationScan{start, {}});
+  const Eigen::Isometry3d moved = pose_from_xyz_rpy({-0.5, 0.0, 1.0}, {0.0, 0.0, 0.0});
+  const LocalizationStep step = filter.update(LocalizationScan{moved, {Eigen::Vector3f::Zero()}});
+  EXPECT_EQ(step.beams_used, 0);  // a point at the origin is no beam
+  EXPECT_FALSE(step.resampled);
+  EXPECT_EQ(filter.weights(), weights);
+  for (std::size_t i = 0; i < before.size(); ++i)
+    EXPECT_TRUE(filter.poses()[i].isApprox(before[i] * pose_from_xyz_rpy({0.5, 0.0, 0.0}, {0.0, 0.0, 0.0}), 1e-9));
+}
+
 TEST(Localization, RefusesBadOptions) {
   const Octree world = staircase();
   LocalizationOptions options = test_options();
