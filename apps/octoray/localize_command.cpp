@@ -63,12 +63,13 @@ Eigen::Isometry3d pose_of(const std::vector<double>& xyz_rpy_deg) {
 
 /// --initial, or the first scan's own pose; --initial-offset moves it in the world frame
 /// and turns it in the sensor frame.
-Eigen::Isometry3d initial_pose(const LocalizeArgs& args, const LocalizationScan& first) {
-  Eigen::Isometry3d start = args.initial.empty() ? first.T_world_sensor_odometry : pose_of(args.initial);
+Eigen::Isometry3d initial_pose(const LocalizeArgs& args, const Eigen::Isometry3d& first_true_pose) {
+  Eigen::Isometry3d start = args.initial.empty() ? first_true_pose : pose_of(args.initial);
   if (args.initial_offset.empty()) return start;
   const std::vector<double>& d = args.initial_offset;
   start.translation() += Eigen::Vector3d(d[0], d[1], d[2]);
-  start.linear() = start.linear() * pose_from_xyz_rpy(Eigen::Vector3d::Zero(), {radians(d[3]), radians(d[4]), radians(d[5])}).linear();
+  const Eigen::Vector3d turn_rad(radians(d[3]), radians(d[4]), radians(d[5]));
+  start.linear() = start.linear() * pose_from_xyz_rpy(Eigen::Vector3d::Zero(), turn_rad).linear();
   return start;
 }
 
@@ -120,7 +121,7 @@ int run_localize(LocalizeArgs args) {
   }
 
   ParticleFilter filter(map, args.filter);
-  filter.initialize(initial_pose(args, LocalizationScan{truth.front(), {}}), spread);
+  filter.initialize(initial_pose(args, truth.front()), spread);
   std::vector<LocalizationStep> steps;
   std::vector<Eigen::Isometry3d> estimate;
   const auto filter_start = std::chrono::steady_clock::now();
