@@ -53,6 +53,21 @@ TEST(TreeFileErrors, OtChainBelowTheFinestLevelIsAnIoErrorWithItsOffset) {
   EXPECT_NE(text.find("below the finest tree level"), std::string::npos) << text;
 }
 
+// The reader counts the offset itself (it once asked the stream, a seek per node).
+TEST(TreeFileErrors, OtTruncatedOrTrailingBytesNameTheExactOffset) {
+  test::ScratchDir dir;
+  const std::string head = header(kOtHeader, "3");
+  const std::string chain = ot_chain(2);  // 3 records of 5 bytes
+  std::string text = read_error(dir, "cut.ot", head + chain.substr(0, chain.size() - 2));
+  EXPECT_NE(text.find("cut.ot: truncated: node data ends at byte " + std::to_string(head.size() + 10)),
+            std::string::npos)
+      << text;
+  text = read_error(dir, "long.ot", head + chain + "xy");
+  EXPECT_NE(text.find("long.ot: unexpected bytes after the node data at byte " + std::to_string(head.size() + 15)),
+            std::string::npos)
+      << text;
+}
+
 TEST(TreeFileErrors, BtChainBelowTheFinestLevelIsAnIoError) {
   test::ScratchDir dir;
   // Every record says "child 0 is an inner node": the chain never ends in a leaf.

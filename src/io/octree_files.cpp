@@ -123,22 +123,25 @@ Header read_header(std::istream& in, const std::string& name) {
   throw IoError(name + ": header ends before its 'data' line");
 }
 
-/// Reads bytes and names the offset of a short read.
+/// Reads bytes and names the offset of a short read. The offset is counted, not asked of
+/// the stream: tellg() is a seek system call, and a read per node made it most of the time.
 class ByteReader {
  public:
-  ByteReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {}
+  ByteReader(std::istream& in, std::string name)
+      : in_(in), name_(std::move(name)), offset_(static_cast<long long>(in.tellg())) {}
   void read(void* out, std::size_t bytes) {
-    const auto offset = in_.tellg();
     if (!in_.read(static_cast<char*>(out), static_cast<std::streamsize>(bytes)))
-      throw IoError(name_ + ": truncated: node data ends at byte " + std::to_string(static_cast<long long>(offset)));
+      throw IoError(name_ + ": truncated: node data ends at byte " + std::to_string(offset_));
+    offset_ += static_cast<long long>(bytes);
   }
   std::istream& stream() { return in_; }
-  long long offset() { return static_cast<long long>(in_.tellg()); }
+  long long offset() const { return offset_; }
   const std::string& name() const { return name_; }
 
  private:
   std::istream& in_;
   std::string name_;
+  long long offset_;
 };
 
 void expect_end(ByteReader& reader, const Octree& tree, std::size_t header_size) {
@@ -147,7 +150,7 @@ void expect_end(ByteReader& reader, const Octree& tree, std::size_t header_size)
                   std::to_string(tree.node_count()) + " nodes");
   if (reader.stream().peek() != std::char_traits<char>::eof())
     throw IoError(reader.name() + ": unexpected bytes after the node data at byte " +
-                  std::to_string(static_cast<long long>(reader.stream().tellg())));
+                  std::to_string(reader.offset()));
 }
 
 /// Reads the 2-byte records of a .bt subtree into pre-order nodes; inner values are set later.
