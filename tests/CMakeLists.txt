@@ -64,6 +64,12 @@ if(OCTORAY_BUILD_APPS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endforeach()
 
+  # query, export and render against liboctomap reading the same files (PNGs decoded).
+  find_package(PNG REQUIRED)
+  add_executable(cli_tree_view_test cli_tree_view_test.cpp)
+  target_link_libraries(cli_tree_view_test PRIVATE octoray_cli_test_support PNG::PNG)
+  gtest_discover_tests(cli_tree_view_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
   # The 0.1 m and 0.05 m cases take minutes (graph2tree itself is slow): label `long`.
   add_executable(cli_exactness_test cli_exactness_test.cpp)
   target_link_libraries(cli_exactness_test PRIVATE octoray_cli_test_support)

@@ -22,6 +22,9 @@ add_executable(octoray_cli
   checkpoint.cpp
   stop_signal.cpp
   compare_command.cpp
+  query_command.cpp
+  export_command.cpp
+  render_command.cpp
   devices_command.cpp
   simulate_command.cpp
   bench_command.cpp

@@ -32,6 +32,10 @@ void add_bench_command(CLI::App& app, int& exit_code);
 /// error is reported: any exception becomes the line "octoray: <what>" on stderr and
 /// kExitBadInput.
 int run_command(const std::function<int()>& body);
+/// Add `query`, `export` and `render`: an .ot/.bt map at one depth.
+void add_query_command(CLI::App& app, int& exit_code);
+void add_export_command(CLI::App& app, int& exit_code);
+void add_render_command(CLI::App& app, int& exit_code);
 /// Adds `mls` with its subcommands query, render, export and from-octree.
 void add_mls_command(CLI::App& app, int& exit_code);
 

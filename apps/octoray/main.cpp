@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   octoray::cli::add_map_command(app, exit_code);
   octoray::cli::add_info_command(app, exit_code);
   octoray::cli::add_compare_command(app, exit_code);
+  octoray::cli::add_query_command(app, exit_code);
+  octoray::cli::add_export_command(app, exit_code);
+  octoray::cli::add_render_command(app, exit_code);
   octoray::cli::add_devices_command(app, exit_code);
   octoray::cli::add_mls_command(app, exit_code);
   octoray::cli::add_simulate_command(app, exit_code);

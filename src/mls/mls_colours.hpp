@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 namespace octoray {
 
@@ -33,6 +35,19 @@ inline Rgb height_colour(double t) {
   const double f = t - static_cast<double>(i);
   auto mix = [f](uint8_t a, uint8_t b) { return static_cast<uint8_t>(a + f * (b - a) + 0.5); };
   return {mix(kStops[i].r, kStops[i + 1].r), mix(kStops[i].g, kStops[i + 1].g), mix(kStops[i].b, kStops[i + 1].b)};
+}
+
+/// Height range for height_colour over the 1st to 99th percentile of `heights`, so that a
+/// few stray points do not flatten the colours of everything else.
+inline std::pair<double, double> colour_range(std::vector<float> heights) {
+  if (heights.empty()) return {0.0, 1.0};
+  const auto at = [&](double q) {
+    auto it = heights.begin() + static_cast<std::ptrdiff_t>(q * double(heights.size() - 1));
+    std::nth_element(heights.begin(), it, heights.end());
+    return double(*it);
+  };
+  const double low = at(0.01), high = at(0.99);
+  return {low, std::max(high, low + 1e-3)};
 }
 
 }  // namespace octoray
