@@ -4,6 +4,7 @@ target_link_libraries(octoray PRIVATE ZLIB::ZLIB PNG::PNG)
 target_sources(octoray PRIVATE
   cell_groups.cpp
   elevation_map.cpp
+  height_map.cpp
   measurements.cpp
   mls_config.cpp
   mls_file.cpp
