@@ -92,6 +92,7 @@ octoray_add_test(mls_update_test mls_update_test.cpp)
 octoray_add_test(mls_file_test mls_file_test.cpp)
 octoray_add_test(mls_elevation_test mls_elevation_test.cpp)
 octoray_add_test(height_map_test height_map_test.cpp)
+octoray_add_test(point_cloud_map_test point_cloud_map_test.cpp)
 
 find_program(OCTORAY_GRAPH2TREE_PROGRAM graph2tree)
 octoray_add_test(simulate_test simulate_test.cpp)

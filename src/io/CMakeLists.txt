@@ -9,6 +9,7 @@ target_sources(octoray PRIVATE
   octree_png.cpp
   ply_header.cpp
   ply_reader.cpp
+  point_cloud_map.cpp
   png_file.cpp
   pose_files.cpp
   scan_memory.cpp
