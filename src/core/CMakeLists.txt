@@ -14,5 +14,6 @@ target_sources(octoray PRIVATE
   ray_cast.cpp
   octomap_engine.cpp
   discretize.cpp
+  voxel_grid.cpp
   serial_stage.cpp
   update_sort.cpp)

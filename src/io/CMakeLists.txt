@@ -5,6 +5,7 @@ target_sources(octoray PRIVATE
   graph_reader.cpp
   input_file.cpp
   kitti_reader.cpp
+  npy_file.cpp
   octree_files.cpp
   octree_png.cpp
   ply_header.cpp
