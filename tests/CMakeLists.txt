@@ -58,7 +58,8 @@ if(OCTORAY_BUILD_APPS)
     OCTORAY_CLI_PATH="$<TARGET_FILE:octoray_cli>" OCTORAY_GRAPH2TREE_PATH="${OCTORAY_GRAPH2TREE}")
   add_dependencies(octoray_cli_test_support octoray_cli)
 
-  foreach(name cli_errors_test cli_inspect_test cli_long_run_test cli_bad_values_test cli_files_test)
+  foreach(name cli_errors_test cli_inspect_test cli_long_run_test cli_bad_values_test cli_files_test
+               cli_representations_test)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE octoray_cli_test_support)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -18,6 +18,7 @@ add_executable(octoray_cli
   map_summary.cpp
   mls_command.cpp
   mls_output.cpp
+  more_outputs.cpp
   info_command.cpp
   checkpoint.cpp
   stop_signal.cpp

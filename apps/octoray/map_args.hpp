@@ -5,6 +5,7 @@
 #pragma once
 
 #include "mls_output.hpp"
+#include "more_outputs.hpp"
 
 #include <octoray/config.hpp>
 #include <octoray/io.hpp>
@@ -33,6 +34,7 @@ struct MapArgs {
   std::uint64_t checkpoint_every = 0;  // scans; 0: no checkpoints
   bool resume = false;
   MlsOutputOptions mls;
+  MoreOutputOptions more;  // --points, --height, --grid
 };
 
 /// The map parameters with --clamping and --sensor applied, checked by the library's rules

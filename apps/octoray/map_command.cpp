@@ -8,6 +8,7 @@
 #include "map_args.hpp"
 #include "map_summary.hpp"
 #include "mls_output.hpp"
+#include "more_outputs.hpp"
 #include "progress.hpp"
 #include "stop_signal.hpp"
 
@@ -76,7 +77,7 @@ MapStart start_mapper(const MapArgs& args, const MapConfig& config, std::optiona
 
 /// Reads every input and inserts each scan the checkpoint does not hold yet, until the end
 /// or a signal; returns the scans read, over all inputs (as checkpoints count them).
-std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutput& mls,
+std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutput& mls, MoreOutputs& more,
                             std::optional<Checkpoints>& checkpoints, StopOnSignal& stop, MapTimes& times) {
   Mapper& mapper = *start.mapper;
   const ScanSourceOptions options = source_options(args);
@@ -98,6 +99,7 @@ std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutpu
         try {
           mapper.insert(*scan);
           mls.insert(*scan);
+          more.insert(*scan);
         } catch (const std::bad_alloc&) {
           throw IoError(args.inputs[input].string() + ": scan " + std::to_string(scans_done) + ": out of memory while "
                         "mapping its " + std::to_string(scan->points_world.size()) + " points");
@@ -126,6 +128,21 @@ std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutpu
   return scans_total;
 }
 
+/// The key box of every scan's rays, for a --grid without --grid-bounds: a first pass
+/// over the inputs (reading only; no ray is traced).
+std::optional<KeyBox> scan_bounds(const MapArgs& args, const MapConfig& config) {
+  KeyBoxBuilder bounds(config.resolution_m, config.max_range_m);
+  const ScanSourceOptions options = source_options(args);
+  for (const auto& input : args.inputs) {
+    const auto source = open_scan_source(input, options);
+    while (auto scan = source->next()) {
+      if (args.origin_shift) shift_scan(*scan, *args.origin_shift);
+      bounds.add(*scan);
+    }
+  }
+  return bounds.box();
+}
+
 /// Beside the output, never over it: an interrupted run must not replace a complete map.
 std::filesystem::path partial_path(const std::filesystem::path& output, std::uint64_t scans) {
   return output.parent_path() /
@@ -149,7 +166,7 @@ int finish_stopped(const MapArgs& args, const Mapper& mapper, std::optional<Chec
   std::error_code ignored;
   std::cerr << "the map so far is in " << partial.string() << "; " << args.output.string()
             << (std::filesystem::exists(args.output, ignored) ? " was left as it was" : " was not written")
-            << (args.mls.path.empty() ? "" : "; the MLS map was not written")
+            << (args.mls.path.empty() && !args.more.any() ? "" : "; the other representations were not written")
             << (checkpoints ? "; continue with --resume" : "") << std::endl;
   return 128 + signal;
 }
@@ -159,13 +176,16 @@ int run_map(const MapArgs& args) {
   StopOnSignal stop;  // until the first scan is mapped, a signal ends the run at once
   const MapConfig config = check_before_mapping(args);
   MlsOutput mls(args.mls, config.max_range_m, args.threads);
+  const MapperOptions mapper_options{*parse_backend(args.backend), args.threads, args.device_index};
+  MoreOutputs more(args.more, config, mapper_options,
+                   args.more.grid_needs_scan_bounds() ? scan_bounds(args, config) : std::nullopt);
   std::optional<Checkpoints> checkpoints;
   if (args.checkpoint_every > 0 || args.resume) checkpoints.emplace(args.output, map_parameters(args, config));
   const MapStart start = start_mapper(args, config, checkpoints);
   Mapper& mapper = *start.mapper;
 
   MapTimes times;
-  const std::uint64_t scans_read = insert_inputs(args, start, mls, checkpoints, stop, times);
+  const std::uint64_t scans_read = insert_inputs(args, start, mls, more, checkpoints, stop, times);
   // Stopped while skipping, the tree still holds the checkpoint's scans.
   const std::uint64_t scans_in_tree = std::max(scans_read, start.scans_done);
   if (const int signal = stop.signal())
@@ -180,6 +200,7 @@ int run_map(const MapArgs& args) {
   times.total_s = seconds_since(start_time);
   print_map_summary(std::cout, mapper, times, args.output);
   mls.write(std::cout);
+  more.write(std::cout);
   if (checkpoints) checkpoints->remove();
   return kExitOk;
 }
@@ -216,6 +237,7 @@ void add_map_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   add_device_option(*map, args->device_index);
   add_mls_output_options(*map, args->mls);
+  add_more_output_options(*map, args->more);
   map->add_option("--threads", args->threads, "Worker threads; 0: all cores")
       ->check(at_least(0))
       ->capture_default_str();
