@@ -33,3 +33,7 @@ target_compile_definitions(octoray_octomap_backend_bench PRIVATE OCTORAY_BENCH_D
 
 add_executable(octoray_bridge_bench bridge_bench.cpp)
 target_link_libraries(octoray_bridge_bench PRIVATE octoray_bench_data benchmark::benchmark)
+
+add_executable(octoray_representations_bench representations_bench.cpp)
+target_link_libraries(octoray_representations_bench PRIVATE octoray_bench_data benchmark::benchmark)
+target_compile_definitions(octoray_representations_bench PRIVATE OCTORAY_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
