@@ -85,13 +85,21 @@ TEST_P(VoxelGridBackends, VoxelsEqualTheOctreesFinestLeaves) {
   const Key centre = *reference_tree.coord_to_key(Eigen::Vector3d(0.0, 0.0, 0.0));
   const KeyBox cut{Key{uint16_t(centre.x - 40), uint16_t(centre.y - 7), uint16_t(centre.z - 10)},
                    Key{uint16_t(centre.x + 25), uint16_t(centre.y + 60), uint16_t(centre.z + 12)}};
-  for (const KeyBox& box : {*bounds.box(), cut}) {
-    VoxelGridMapper grid_mapper(config, box, options);
-    for (const Scan& scan : scans) grid_mapper.insert(scan);
-    const auto [compared, known] = expect_grid_equals_tree(grid_mapper.grid(), reference_tree);
-    EXPECT_EQ(compared, VoxelGrid::bytes_for(box) / sizeof(float));
+  // The scans' box by a VoxelGridMapper; the cut box attached to a Mapper of this backend.
+  VoxelGridMapper grid_mapper(config, *bounds.box(), options);
+  for (const Scan& scan : scans) grid_mapper.insert(scan);
+  VoxelGrid attached(config.resolution_m, to_log_odds(config), cut);
+  Mapper mapper(config, options);
+  mapper.attach(attached);
+  for (const Scan& scan : scans) mapper.insert(scan);
+  ASSERT_TRUE(mapper.tree() == reference_tree);
+  for (const VoxelGrid* grid : {&grid_mapper.grid(), static_cast<const VoxelGrid*>(&attached)}) {
+    const auto [compared, known] = expect_grid_equals_tree(*grid, reference_tree);
+    EXPECT_EQ(compared, VoxelGrid::bytes_for(grid->box()) / sizeof(float));
     EXPECT_GT(known, compared / 100);
   }
+  VoxelGrid coarser(2 * config.resolution_m, to_log_odds(config), cut);
+  EXPECT_THROW(mapper.attach(coarser), std::invalid_argument);
   // Every leaf of the tree lies inside the scans' box.
   const auto tree_bounds = reference_tree.metric_bounds();
   const Eigen::Vector3d inside = Eigen::Vector3d::Constant(config.resolution_m / 2);

@@ -176,13 +176,12 @@ int run_map(const MapArgs& args) {
   StopOnSignal stop;  // until the first scan is mapped, a signal ends the run at once
   const MapConfig config = check_before_mapping(args);
   MlsOutput mls(args.mls, config.max_range_m, args.threads);
-  const MapperOptions mapper_options{*parse_backend(args.backend), args.threads, args.device_index};
-  MoreOutputs more(args.more, config, mapper_options,
-                   args.more.grid_needs_scan_bounds() ? scan_bounds(args, config) : std::nullopt);
+  MoreOutputs more(args.more, config, args.more.grid_needs_scan_bounds() ? scan_bounds(args, config) : std::nullopt);
   std::optional<Checkpoints> checkpoints;
   if (args.checkpoint_every > 0 || args.resume) checkpoints.emplace(args.output, map_parameters(args, config));
   const MapStart start = start_mapper(args, config, checkpoints);
   Mapper& mapper = *start.mapper;
+  more.attach_to(mapper);
 
   MapTimes times;
   const std::uint64_t scans_read = insert_inputs(args, start, mls, more, checkpoints, stop, times);

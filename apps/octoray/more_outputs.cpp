@@ -68,7 +68,7 @@ void add_more_output_options(CLI::App& command, MoreOutputOptions& options) {
 }
 
 MoreOutputs::MoreOutputs(const MoreOutputOptions& options, const MapConfig& config,
-                         const MapperOptions& mapper_options, const std::optional<KeyBox>& scan_bounds)
+                         const std::optional<KeyBox>& scan_bounds)
     : options_(options) {
   if (!options.points_path.empty()) points_.emplace(options.points_voxel_m, config.max_range_m);
   if (!options.height_path.empty()) height_.emplace(options.height_resolution_m, config.max_range_m);
@@ -77,10 +77,14 @@ MoreOutputs::MoreOutputs(const MoreOutputOptions& options, const MapConfig& conf
     throw std::invalid_argument("--grid: no point of the scans is inside the key range: nothing to bound the grid");
   const KeyBox box = options.grid_bounds_m ? given_bounds(*options.grid_bounds_m, config.resolution_m) : *scan_bounds;
   try {
-    grid_.emplace(config, box, mapper_options);
+    grid_.emplace(config.resolution_m, to_log_odds(config), box);
   } catch (const std::length_error& error) {
     throw std::invalid_argument(std::string("--grid: ") + error.what());
   }
+}
+
+void MoreOutputs::attach_to(Mapper& mapper) {
+  if (grid_) mapper.attach(*grid_);
 }
 
 void MoreOutputs::insert(const Scan& scan) {
@@ -91,7 +95,6 @@ void MoreOutputs::insert(const Scan& scan) {
   };
   if (points_) timed(points_s_, [&] { points_->insert(scan); });
   if (height_) timed(height_s_, [&] { height_->insert(scan); });
-  if (grid_) timed(grid_s_, [&] { grid_->insert(scan); });
 }
 
 void MoreOutputs::write(std::ostream& out) {
@@ -108,14 +111,14 @@ void MoreOutputs::write(std::ostream& out) {
         << "\n";
   }
   if (grid_) {
-    const VoxelGrid& grid = grid_->grid();
+    const VoxelGrid& grid = *grid_;
     grid.write_npy(options_.grid_path);
     const double r = grid.resolution_m();
     const auto corner = [&](int axis) { return (int(grid.box().min[axis]) - kTreeMaxVal) * r; };
     out << "grid: " << options_.grid_path.string() << ": " << grid.shape()[0] << " x " << grid.shape()[1] << " x "
         << grid.shape()[2] << " voxels of " << number(r) << " m from (" << number(corner(0)) << ", "
-        << number(corner(1)) << ", " << number(corner(2)) << ") m, " << mb(grid.memory_bytes()) << ", insert "
-        << seconds(grid_s_) << "\n";
+        << number(corner(1)) << ", " << number(corner(2)) << ") m, " << mb(grid.memory_bytes())
+        << ", updated in the octree's merge\n";
   }
 }
 

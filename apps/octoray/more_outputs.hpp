@@ -38,8 +38,9 @@ class MoreOutputs {
  public:
   /// Throws before any mapping work for a bad parameter, bad bounds or a grid too large for
   /// memory. `scan_bounds`: the scans' key box when grid_needs_scan_bounds().
-  MoreOutputs(const MoreOutputOptions& options, const MapConfig& config, const MapperOptions& mapper_options,
-              const std::optional<KeyBox>& scan_bounds);
+  MoreOutputs(const MoreOutputOptions& options, const MapConfig& config, const std::optional<KeyBox>& scan_bounds);
+  /// The grid takes the mapper's own updates as they merge (no second ray traversal).
+  void attach_to(Mapper& mapper);
   void insert(const Scan& scan);
   /// Writes each representation asked for and one summary line each to `out`.
   void write(std::ostream& out);
@@ -48,8 +49,8 @@ class MoreOutputs {
   MoreOutputOptions options_;
   std::optional<PointCloudMap> points_;
   std::optional<HeightMap> height_;
-  std::optional<VoxelGridMapper> grid_;
-  double points_s_ = 0.0, height_s_ = 0.0, grid_s_ = 0.0;
+  std::optional<VoxelGrid> grid_;
+  double points_s_ = 0.0, height_s_ = 0.0;
 };
 
 }  // namespace octoray::cli

@@ -11,6 +11,8 @@
 
 namespace octoray {
 
+class VoxelGrid;
+
 /// @brief Options of a Mapper beyond the map parameters.
 struct MapperOptions {
   Backend backend = Backend::automatic;
@@ -51,6 +53,13 @@ class Mapper {
   void insert(const Scan& scan);
   /// @brief Finishes a pending merge: afterwards the tree holds every inserted scan.
   void flush();
+
+  /// @brief Also applies each scan's updates, as they merge into the tree, to the voxels
+  /// of `grid` inside its box (VoxelGrid::update), so the grid's voxels equal the tree's
+  /// finest values there, at no second ray traversal. The grid must outlive the Mapper.
+  /// @throws std::invalid_argument when the grid's resolution or log-odds are not the
+  /// Mapper's.
+  void attach(VoxelGrid& grid);
 
   /// @brief The tree with every inserted scan merged (flushes first).
   Octree& tree();

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include <octoray/mapper.hpp>
+#include <octoray/voxel_grid.hpp>
 
 #include "core/backend_table.hpp"
 #include "core/clock.hpp"
@@ -30,11 +31,17 @@ struct Mapper::Impl {
   detail::ScanUpdates computing;  ///< the scan in stages 1-2
   detail::ScanUpdates pending;    ///< computed, waiting for stage 3 (double buffered only)
   bool has_pending = false;
+  std::vector<VoxelGrid*> grids;  ///< attached: updated with the tree, scan by scan
 
   /// Stage 3 of one scan, in the calling thread's arena; returns its seconds.
   double merge(Octree& tree, const detail::ScanUpdates& scan) {
     const auto start = std::chrono::steady_clock::now();
     detail::apply_updates(tree, scan.updates, entry.parallel_merge, lazy_eval);
+    for (VoxelGrid* grid : grids)
+      for (const detail::VoxelUpdate update : scan.updates) {
+        const Key key = key_from_morton(update >> 1);
+        if (grid->contains(key)) grid->update(key, (update & 1) != 0);
+      }
     return seconds_since(start);
   }
   double merge_pending(Octree& tree) { return merge(tree, pending); }
@@ -147,6 +154,12 @@ void Mapper::insert(const Scan& scan) {
     // Merged from the buffer it was computed in: one scan's updates in memory, not two.
     stats_.merge_s += impl.arena.execute([&] { return impl.merge(tree_, impl.computing); });
   }
+}
+
+void Mapper::attach(VoxelGrid& grid) {
+  if (grid.resolution_m() != config_.resolution_m || !(grid.params() == tree_.params()))
+    throw std::invalid_argument("a voxel grid attached to a Mapper needs the Mapper's resolution and log-odds");
+  impl_->grids.push_back(&grid);
 }
 
 void Mapper::flush() {
