@@ -36,3 +36,7 @@ target_link_libraries(octoray_bridge_bench PRIVATE octoray_bench_data benchmark:
 
 add_executable(octoray_localization_bench localization_bench.cpp)
 target_link_libraries(octoray_localization_bench PRIVATE octoray::octoray benchmark::benchmark)
+
+add_executable(octoray_representations_bench representations_bench.cpp)
+target_link_libraries(octoray_representations_bench PRIVATE octoray_bench_data benchmark::benchmark)
+target_compile_definitions(octoray_representations_bench PRIVATE OCTORAY_BENCH_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

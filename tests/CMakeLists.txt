@@ -58,11 +58,18 @@ if(OCTORAY_BUILD_APPS)
     OCTORAY_CLI_PATH="$<TARGET_FILE:octoray_cli>" OCTORAY_GRAPH2TREE_PATH="${OCTORAY_GRAPH2TREE}")
   add_dependencies(octoray_cli_test_support octoray_cli)
 
-  foreach(name cli_errors_test cli_inspect_test cli_long_run_test cli_bad_values_test cli_files_test cli_localize_test)
+  foreach(name cli_errors_test cli_inspect_test cli_long_run_test cli_bad_values_test cli_files_test
+               cli_localize_test cli_representations_test)
     add_executable(${name} ${name}.cpp)
     target_link_libraries(${name} PRIVATE octoray_cli_test_support)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
   endforeach()
+
+  # query, export and render against liboctomap reading the same files (PNGs decoded).
+  find_package(PNG REQUIRED)
+  add_executable(cli_tree_view_test cli_tree_view_test.cpp)
+  target_link_libraries(cli_tree_view_test PRIVATE octoray_cli_test_support PNG::PNG)
+  gtest_discover_tests(cli_tree_view_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
   # The 0.1 m and 0.05 m cases take minutes (graph2tree itself is slow): label `long`.
   add_executable(cli_exactness_test cli_exactness_test.cpp)
@@ -85,6 +92,12 @@ endif()
 octoray_add_test(mls_update_test mls_update_test.cpp)
 octoray_add_test(mls_file_test mls_file_test.cpp)
 octoray_add_test(mls_elevation_test mls_elevation_test.cpp)
+octoray_add_test(height_map_test height_map_test.cpp)
+octoray_add_test(point_cloud_map_test point_cloud_map_test.cpp)
+octoray_add_test(voxel_grid_test voxel_grid_test.cpp)
+if(OCTORAY_WITH_VULKAN)
+  target_compile_definitions(voxel_grid_test PRIVATE OCTORAY_HAVE_VULKAN)
+endif()
 
 find_program(OCTORAY_GRAPH2TREE_PROGRAM graph2tree)
 octoray_add_test(simulate_test simulate_test.cpp)

@@ -18,10 +18,14 @@ add_executable(octoray_cli
   map_summary.cpp
   mls_command.cpp
   mls_output.cpp
+  more_outputs.cpp
   info_command.cpp
   checkpoint.cpp
   stop_signal.cpp
   compare_command.cpp
+  query_command.cpp
+  export_command.cpp
+  render_command.cpp
   devices_command.cpp
   simulate_command.cpp
   localize_command.cpp

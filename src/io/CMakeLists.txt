@@ -6,11 +6,16 @@ target_sources(octoray PRIVATE
   graph_reader.cpp
   input_file.cpp
   kitti_reader.cpp
+  npy_file.cpp
   octree_files.cpp
+  octree_png.cpp
   ply_header.cpp
   ply_reader.cpp
+  point_cloud_map.cpp
+  png_file.cpp
   pose_files.cpp
   scan_memory.cpp
   scan_source.cpp
   text_numbers.cpp
+  voxel_points.cpp
   xyz_reader.cpp)
