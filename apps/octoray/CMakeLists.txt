@@ -8,21 +8,29 @@ target_include_directories(octoray_bench_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(octoray_bench_runner PUBLIC octoray::octoray CLI11::CLI11 PRIVATE TBB::tbb)
 target_compile_options(octoray_bench_runner PRIVATE -Wall -Wextra)
 
-add_executable(octoray_cli
-  main.cpp
+# What `octoray map` and `octoray-mpi` (apps/octoray-mpi) share: the map options and their
+# checks, the one error report, the summary's peak memory.
+add_library(octoray_map_args STATIC
+  map_args.cpp
+  map_options.cpp
   cli_checks.cpp
   run_command.cpp
-  progress.cpp
-  map_args.cpp
-  map_command.cpp
-  map_summary.cpp
-  mls_command.cpp
   mls_output.cpp
+  map_summary.cpp
+  devices_command.cpp)
+target_include_directories(octoray_map_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(octoray_map_args PUBLIC octoray::octoray CLI11::CLI11 TBB::tbb)
+target_compile_options(octoray_map_args PRIVATE -Wall -Wextra)
+
+add_executable(octoray_cli
+  main.cpp
+  progress.cpp
+  map_command.cpp
+  mls_command.cpp
   info_command.cpp
   checkpoint.cpp
   stop_signal.cpp
   compare_command.cpp
-  devices_command.cpp
   simulate_command.cpp
   bench_command.cpp
   tree_diff.cpp)
@@ -31,7 +39,7 @@ set_target_properties(octoray_cli PROPERTIES OUTPUT_NAME octoray)
 # stage timers) and its headers in src/.
 target_include_directories(octoray_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 find_package(ZLIB REQUIRED)  # checkpoint checksums
-target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_bench_runner CLI11::CLI11 TBB::tbb ZLIB::ZLIB)
+target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_map_args octoray_bench_runner CLI11::CLI11 TBB::tbb ZLIB::ZLIB)
 target_compile_options(octoray_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(octoray_cli PRIVATE OCTORAY_VERSION="${PROJECT_VERSION}")
 

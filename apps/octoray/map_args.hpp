@@ -8,6 +8,9 @@
 
 #include <octoray/config.hpp>
 #include <octoray/io.hpp>
+#include <octoray/scan.hpp>
+
+#include <CLI/CLI.hpp>
 
 #include <array>
 #include <cstdint>
@@ -50,5 +53,13 @@ ScanSourceOptions source_options(const MapArgs& args);
 /// count checked against its size, a .bin's line of poses.txt, a PLY header, the pose
 /// file). Returns map_config(args).
 MapConfig check_before_mapping(const MapArgs& args);
+
+/// Adds the options every command that maps takes (all of `octoray map`'s but
+/// --checkpoint-every and --resume) to `command`, filling `args`.
+void add_map_options(CLI::App& command, MapArgs& args);
+
+/// --origin-shift: each coordinate of the scan minus the shift, computed in double and
+/// rounded once to float.
+void shift_scan(Scan& scan, const std::array<double, 3>& shift);
 
 }  // namespace octoray::cli

@@ -4,6 +4,7 @@
 #include "io/binary_tree_body.hpp"
 #include "io/input_file.hpp"
 #include "io/text_numbers.hpp"
+#include "io/tree_header.hpp"
 
 #include <octoray/io.hpp>
 
@@ -23,19 +24,19 @@ const char* const kBtFirstLine = "# Octomap OcTree binary file";
 const char* const kCommentLines =
     "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n";
 
-void write_header(std::ostream& out, const char* first_line, std::size_t node_count, double resolution_m) {
-  out << first_line << kCommentLines;
+}  // namespace
+
+void detail::write_tree_header(std::ostream& out, bool binary, std::size_t node_count, double resolution_m) {
+  out << (binary ? kBtFirstLine : kOtFirstLine) << kCommentLines;
   out << "id OcTree\n";
   out << "size " << node_count << "\n";
   out << "res " << resolution_m << "\n";
   out << "data\n";
 }
 
-}  // namespace
-
 void write_ot(const Octree& tree, const std::filesystem::path& path) {
   detail::write_atomically(path, [&](std::ostream& out) {
-    write_header(out, kOtFirstLine, tree.node_count(), tree.resolution_m());
+    detail::write_tree_header(out, false, tree.node_count(), tree.resolution_m());
     // 5 bytes a node, gathered into blocks: two stream calls a node cost more than the tree walk.
     constexpr std::size_t kBlockBytes = std::size_t{1} << 20;
     std::vector<char> block;
@@ -57,7 +58,7 @@ void write_bt(const Octree& tree, const std::filesystem::path& path) {
   // writeBinary's max-likelihood, pruned tree, read off this tree without copying it.
   const detail::BinaryTreeBody body = detail::binary_tree_body(tree);
   detail::write_atomically(path, [&](std::ostream& out) {
-    write_header(out, kBtFirstLine, body.node_count, tree.resolution_m());
+    detail::write_tree_header(out, true, body.node_count, tree.resolution_m());
     out.write(body.bytes.data(), static_cast<std::streamsize>(body.bytes.size()));
   });
 }

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// octoray-mpi: `octoray map` on N MPI ranks, the same file (docs/distributed.md). Every
+// failure ends every rank: agreed failures through all_or_none, the rest by MPI_Abort.
+#include "distributed_file.hpp"
+#include "rank_agreement.hpp"
+#include "rank_mapper.hpp"
+#include "rank_summary.hpp"
+#include "scan_dealer.hpp"
+
+#include "cli_checks.hpp"
+#include "commands.hpp"
+#include "map_args.hpp"
+#include "map_summary.hpp"
+
+#include "core/clock.hpp"
+
+#include <octoray/backend.hpp>
+
+#include <mpi.h>
+
+#include <iostream>
+#include <optional>
+
+namespace octoray::mpi {
+
+namespace {
+
+using detail::seconds_since;
+
+int run_mpi_map(const cli::MapArgs& args, int shard_depth, MPI_Comm comm) {
+  const auto start = std::chrono::steady_clock::now();
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  MapConfig config;
+  Backend backend = Backend::automatic;
+  std::optional<RankMapper> mapper;
+  all_or_none(comm, [&] {
+    if (!args.mls.path.empty()) throw std::invalid_argument("--mls: not distributed; use octoray map for MLS maps");
+    config = cli::check_before_mapping(args);
+    const Backend requested = *parse_backend(args.backend);  // CLI11 checked the name
+    backend = resolve_backend(requested);
+    mapper.emplace(config, backend, args.threads, args.device_index, shard_depth, comm);
+    if (rank == 0 && requested == Backend::automatic) std::cout << explain_backend(requested) << "\n";
+  });
+
+  ScanDealer dealer(args, rank, ranks);
+  mapper->map(dealer);
+
+  const auto write_start = std::chrono::steady_clock::now();
+  const uint64_t node_count = write_distributed_tree(mapper->tree(), shard_depth, comm, args.output);
+  RankReport report{mapper->stats(), mapper->times(), mapper->traffic(), dealer.read_s(), seconds_since(write_start),
+                    seconds_since(start), mapper->tree().memory_bytes(), cli::peak_memory_bytes()};
+  print_rank_summary(std::cout, {args.output, config.resolution_m, std::string(to_string(backend)), shard_depth, node_count},
+                     report, comm);
+  return cli::kExitOk;
+}
+
+int run(int argc, char** argv, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  CLI::App app{"octoray-mpi: `octoray map` on MPI ranks, the same .ot/.bt (run under mpirun or srun)"};
+  cli::MapArgs args;
+  int shard_depth = 8;
+  cli::add_map_options(app, args);
+  app.add_option("--shard-depth", shard_depth,
+                 "Depth of the shards the map is split into (a shard has 2^(16-D) voxels a side); any depth gives "
+                 "the same file")
+      ->check(CLI::Range(1, kTreeDepth - 1))
+      ->capture_default_str();
+  app.footer("--checkpoint-every, --resume and --mls of `octoray map` are not distributed (docs/distributed.md).");
+  cli::add_help_footers(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // Every rank parses the same arguments; one prints.
+    if (error.get_exit_code() == 0) return rank == 0 ? app.exit(error) : cli::kExitOk;
+    if (rank == 0) std::cerr << "octoray: " << error.what() << " (see octoray-mpi --help)" << std::endl;
+    return cli::kExitBadInput;
+  }
+  try {
+    return run_mpi_map(args, shard_depth, comm);
+  } catch (const RankFailure& failure) {
+    if (rank == 0) {
+      std::cout.flush();
+      std::cerr << "octoray: " << failure.what() << std::endl;
+    }
+    return cli::kExitBadInput;
+  } catch (const std::exception& error) {
+    // Only this rank knows: the others may wait in a collective call for it.
+    std::cout.flush();
+    std::cerr << "octoray: rank " << rank << ": " << error.what() << std::endl;
+    MPI_Abort(comm, cli::kExitBadInput);
+    return cli::kExitBadInput;
+  }
+}
+
+}  // namespace
+
+}  // namespace octoray::mpi
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  const int exit_code = octoray::mpi::run(argc, argv, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return exit_code;
+}

@@ -1,0 +1,176 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The per-piece halves of what src/io/binary_tree_body.cpp does for a whole tree: count the
+// collapses writeBinary's max-likelihood prune would make without its stop, then, with the
+// stop depth agreed over all ranks, the .bt shape and records below it.
+#include "shard_pieces.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <optional>
+
+namespace octoray::mpi {
+
+namespace {
+
+/// A node as the max-likelihood, pruned tree has it.
+struct Shape {
+  bool leaf = false;
+  float value = 0.0f;  ///< max-likelihood log-odds, for a leaf
+};
+
+float max_likelihood(const Octree& tree, float log_odds) {
+  return tree.is_occupied(log_odds) ? tree.params().clamp_max : tree.params().clamp_min;
+}
+
+/// OctoMap's isNodeCollapsible on child shapes (absent children: not collapsible).
+bool collapsible(const std::array<std::optional<Shape>, 8>& children) {
+  for (const auto& child : children)
+    if (!child || !child->leaf || child->value != children[0]->value) return false;
+  return true;
+}
+
+Shape unstopped_shape(const Octree& tree, NodeRef ref, int depth, CollapseCounts& collapses) {
+  if (!tree.has_children(ref)) return {true, max_likelihood(tree, tree.log_odds(ref))};
+  std::array<std::optional<Shape>, 8> children;
+  for (int i = 0; i < 8; ++i)
+    if (tree.child_exists(ref, i)) children[i] = unstopped_shape(tree, tree.child(ref, i), depth + 1, collapses);
+  if (depth == 0 || !collapsible(children)) return {};
+  ++collapses[depth];
+  return {true, children[0]->value};
+}
+
+/// The .bt shape of a node when prune() stops at `stop_depth`: nodes at or above it keep
+/// their children.
+Shape stopped_shape(const Octree& tree, NodeRef ref, int depth, int stop_depth) {
+  if (!tree.has_children(ref)) return {true, max_likelihood(tree, tree.log_odds(ref))};
+  if (depth <= stop_depth) return {};
+  std::array<std::optional<Shape>, 8> children;
+  for (int i = 0; i < 8; ++i)
+    if (tree.child_exists(ref, i)) children[i] = stopped_shape(tree, tree.child(ref, i), depth + 1, stop_depth);
+  return collapsible(children) ? Shape{true, children[0]->value} : Shape{};
+}
+
+/// Nodes and record bytes of the .bt subtree of an inner (.bt) node.
+void count_binary(const Octree& tree, NodeRef ref, int depth, int stop_depth, Piece& piece) {
+  piece.bt_nodes += 1;
+  piece.bt_bytes += 2;
+  for (int i = 0; i < 8; ++i) {
+    if (!tree.child_exists(ref, i)) continue;
+    const NodeRef child = tree.child(ref, i);
+    if (stopped_shape(tree, child, depth + 1, stop_depth).leaf) piece.bt_nodes += 1;
+    else count_binary(tree, child, depth + 1, stop_depth, piece);
+  }
+}
+
+void find(const Octree& tree, NodeRef ref, int depth, uint64_t prefix, int shard_depth, int owner,
+          CollapseCounts& collapses, std::vector<LocalPiece>& pieces) {
+  if (depth < shard_depth && tree.has_children(ref)) {
+    for (int i = 0; i < 8; ++i)
+      if (tree.child_exists(ref, i))
+        find(tree, tree.child(ref, i), depth + 1, (prefix << 3) | static_cast<uint64_t>(i), shard_depth, owner,
+             collapses, pieces);
+    return;
+  }
+  Piece piece;
+  piece.prefix = prefix;
+  piece.depth = depth;
+  piece.owner = owner;
+  piece.log_odds = tree.log_odds(ref);
+  piece.leaf = !tree.has_children(ref);
+  const Shape shape = unstopped_shape(tree, ref, depth, collapses);
+  piece.ml_leaf = shape.leaf;
+  piece.ml_value = shape.value;
+  const auto count = [&](auto& self, NodeRef node) -> uint64_t {
+    uint64_t n = 1;
+    for (int i = 0; i < 8; ++i)
+      if (tree.child_exists(node, i)) n += self(self, tree.child(node, i));
+    return n;
+  };
+  piece.nodes = count(count, ref);
+  pieces.push_back(LocalPiece{piece, ref});
+}
+
+void write_bt_records(const Octree& tree, NodeRef ref, int depth, int stop_depth, BlockWriter& out) {
+  std::array<std::optional<Shape>, 8> children;
+  uint8_t bits[2] = {0, 0};
+  // 2 bits a child, children 0-3 then 4-7: free leaf 01, occupied leaf 10, inner 11.
+  for (int i = 0; i < 8; ++i) {
+    if (!tree.child_exists(ref, i)) continue;
+    children[i] = stopped_shape(tree, tree.child(ref, i), depth + 1, stop_depth);
+    const unsigned code = !children[i]->leaf ? 3u : (tree.is_occupied(children[i]->value) ? 2u : 1u);
+    bits[i / 4] |= static_cast<uint8_t>(code << (2 * (i % 4)));
+  }
+  const char record[2] = {static_cast<char>(bits[0]), static_cast<char>(bits[1])};
+  out.write(record);
+  for (int i = 0; i < 8; ++i)
+    if (children[i] && !children[i]->leaf) write_bt_records(tree, tree.child(ref, i), depth + 1, stop_depth, out);
+}
+
+void write_ot_nodes(const Octree& tree, NodeRef ref, BlockWriter& out) {
+  char record[5];
+  const float value = tree.log_odds(ref);
+  std::memcpy(record, &value, sizeof(float));
+  uint8_t mask = 0;
+  for (int i = 0; i < 8; ++i)
+    if (tree.child_exists(ref, i)) mask |= static_cast<uint8_t>(1u << i);
+  record[4] = static_cast<char>(mask);
+  out.write(record);
+  for (int i = 0; i < 8; ++i)
+    if ((mask >> i) & 1) write_ot_nodes(tree, tree.child(ref, i), out);
+}
+
+constexpr std::size_t kPieceBlockBytes = std::size_t{1} << 20;
+
+}  // namespace
+
+std::vector<LocalPiece> find_pieces(const Octree& tree, int shard_depth, int owner, CollapseCounts& collapses) {
+  std::vector<LocalPiece> pieces;
+  if (const auto root = tree.root()) find(tree, *root, 0, 0, shard_depth, owner, collapses, pieces);
+  return pieces;
+}
+
+void describe_binary(const Octree& tree, int stop_depth, LocalPiece& local) {
+  Piece& piece = local.piece;
+  const Shape shape = stopped_shape(tree, local.node, piece.depth, stop_depth);
+  piece.bt_leaf = shape.leaf;
+  piece.bt_nodes = piece.bt_bytes = 0;
+  if (shape.leaf) {
+    piece.ml_value = shape.value;
+    piece.bt_nodes = 1;
+  } else {
+    count_binary(tree, local.node, piece.depth, stop_depth, piece);
+  }
+}
+
+void stream_ot(const Octree& tree, const LocalPiece& piece, const ByteSink& sink) {
+  BlockWriter out(kPieceBlockBytes, sink);
+  write_ot_nodes(tree, piece.node, out);
+  out.finish();
+}
+
+void stream_bt(const Octree& tree, int stop_depth, const LocalPiece& piece, const ByteSink& sink) {
+  if (piece.piece.bt_leaf) return;
+  BlockWriter out(kPieceBlockBytes, sink);
+  write_bt_records(tree, piece.node, piece.piece.depth, stop_depth, out);
+  out.finish();
+}
+
+void BlockWriter::write(std::span<const char> bytes) {
+  while (!bytes.empty()) {
+    const std::size_t take = std::min(bytes.size(), block_bytes_ - block_.size());
+    block_.insert(block_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(take));
+    bytes = bytes.subspan(take);
+    if (block_.size() == block_bytes_) {
+      sink_(block_);
+      block_.clear();
+    }
+  }
+}
+
+void BlockWriter::finish() {
+  if (!block_.empty()) sink_(block_);
+  block_.clear();
+}
+
+}  // namespace octoray::mpi
