@@ -70,6 +70,16 @@ if(OCTORAY_BUILD_APPS)
   gtest_discover_tests(cli_exactness_test TEST_FILTER "-Long/*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   gtest_discover_tests(cli_exactness_test TEST_FILTER "Long/*" DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 1800 LABELS long)
+
+  # octoray-mpi against `octoray map`, through mpiexec with more ranks than cores.
+  if(OCTORAY_MPI)
+    add_executable(mpi_map_test mpi_map_test.cpp)
+    target_link_libraries(mpi_map_test PRIVATE octoray_cli_test_support)
+    target_compile_definitions(mpi_map_test PRIVATE
+      OCTORAY_MPI_PATH="$<TARGET_FILE:octoray_mpi>" OCTORAY_MPIEXEC_PATH="${MPIEXEC_EXECUTABLE}")
+    add_dependencies(mpi_map_test octoray_mpi)
+    gtest_discover_tests(mpi_map_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  endif()
 endif()
 
 # find_package(octoray) from another project, against an installed copy of this build.

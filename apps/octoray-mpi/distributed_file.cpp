@@ -18,7 +18,7 @@ namespace octoray::mpi {
 namespace {
 
 constexpr int kPieceTag = 14;
-constexpr int kBlockBytes = 1 << 20;  ///< as BlockWriter sends them (shard_pieces.cpp)
+constexpr int kBlockBytes = 1 << 20;  ///< of a message and of a file write
 
 /// Every rank's pieces on every rank, in pre-order.
 std::vector<Piece> gather_pieces(MPI_Comm comm, int shard_depth, const std::vector<LocalPiece>& local) {
@@ -39,6 +39,33 @@ std::vector<Piece> gather_pieces(MPI_Comm comm, int shard_depth, const std::vect
   });
   return all;
 }
+
+/// The writer's end of one rank's stream: a block holds the end of one piece and the start
+/// of the rank's next ones, kept until the file reaches them.
+class Inbox {
+ public:
+  void take(uint64_t bytes, int owner, MPI_Comm comm, BlockWriter& out) {
+    while (bytes > 0) {
+      if (used_ == block_.size()) {
+        block_.resize(kBlockBytes);
+        MPI_Status status;
+        check_mpi(MPI_Recv(block_.data(), kBlockBytes, MPI_BYTE, owner, kPieceTag, comm, &status), "MPI_Recv");
+        int received = 0;
+        MPI_Get_count(&status, MPI_BYTE, &received);
+        block_.resize(static_cast<std::size_t>(received));
+        used_ = 0;
+      }
+      const std::size_t n = static_cast<std::size_t>(std::min<uint64_t>(bytes, block_.size() - used_));
+      out.write(std::span<const char>(block_.data() + used_, n));
+      used_ += n;
+      bytes -= n;
+    }
+  }
+
+ private:
+  std::vector<char> block_;
+  std::size_t used_ = 0;
+};
 
 /// OctoMap's prune() stops at the deepest depth (15 ... 1) where nothing collapses.
 int prune_stop_depth(const CollapseCounts& collapses) {
@@ -74,49 +101,49 @@ uint64_t write_distributed_tree(const Octree& tree, int shard_depth, MPI_Comm co
   }
   TopTree top(std::move(all), shard_depth, tree.params());
   if (binary) top.describe_binary(stop_depth);
-  const uint64_t node_count = top.node_count(binary);
+  const uint64_t node_count = top.node_count(binary);  // the header's
+  const uint64_t tree_nodes = top.node_count(false);
 
   std::size_t cursor = 0;
-  const auto stream_local = [&](const Piece& piece, const ByteSink& sink) {
+  const auto stream_local = [&](const Piece& piece, BlockWriter& out) {
     const LocalPiece& mine = next_local(local, cursor, piece);
-    if (binary) stream_bt(tree, stop_depth, mine, sink);
-    else stream_ot(tree, mine, sink);
+    if (binary) stream_bt(tree, stop_depth, mine, out);
+    else stream_ot(tree, mine, out);
   };
   if (rank != 0) {
-    const ByteSink to_writer = [&](std::span<const char> bytes) {
+    // This rank's pieces, in the file's order, as one stream of blocks to the writer.
+    BlockWriter to_writer(kBlockBytes, [&](std::span<const char> bytes) {
       check_mpi(MPI_Ssend(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kPieceTag, comm), "MPI_Ssend");
-    };
+    });
     top.emit(binary, [](std::span<const char>) {}, [&](const Piece& piece) {
       if (piece.owner == rank) stream_local(piece, to_writer);
     });
-    return node_count;
+    to_writer.finish();
+    return tree_nodes;
   }
 
   try {
     detail::write_atomically(path, [&](std::ostream& out) {
       detail::write_tree_header(out, binary, node_count, tree.resolution_m());
-      const ByteSink to_file = [&](std::span<const char> bytes) {
+      BlockWriter to_file(kBlockBytes, [&](std::span<const char> bytes) {
         out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-      };
-      std::vector<char> block(kBlockBytes);
-      top.emit(binary, to_file, [&](const Piece& piece) {
-        if (piece.owner == 0) return stream_local(piece, to_file);
-        for (uint64_t left = binary ? piece.bt_bytes : 5 * piece.nodes; left > 0;) {
-          MPI_Status status;
-          check_mpi(MPI_Recv(block.data(), kBlockBytes, MPI_BYTE, piece.owner, kPieceTag, comm, &status), "MPI_Recv");
-          int received = 0;
-          MPI_Get_count(&status, MPI_BYTE, &received);
-          out.write(block.data(), received);
-          left -= std::min<uint64_t>(left, static_cast<uint64_t>(received));
-        }
       });
+      int ranks = 1;
+      MPI_Comm_size(comm, &ranks);
+      std::vector<Inbox> inboxes(static_cast<std::size_t>(ranks));
+      top.emit(binary, [&](std::span<const char> bytes) { to_file.write(bytes); }, [&](const Piece& piece) {
+        if (piece.owner == 0) return stream_local(piece, to_file);
+        inboxes[static_cast<std::size_t>(piece.owner)].take(binary ? piece.bt_bytes : 5 * piece.nodes, piece.owner,
+                                                           comm, to_file);
+      });
+      to_file.finish();
     });
   } catch (const std::exception& error) {
     std::cout.flush();
     std::cerr << "octoray: rank 0: " << error.what() << std::endl;
     MPI_Abort(comm, 2);
   }
-  return node_count;
+  return tree_nodes;
 }
 
 }  // namespace octoray::mpi

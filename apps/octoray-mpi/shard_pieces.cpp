@@ -120,8 +120,6 @@ void write_ot_nodes(const Octree& tree, NodeRef ref, BlockWriter& out) {
     if ((mask >> i) & 1) write_ot_nodes(tree, tree.child(ref, i), out);
 }
 
-constexpr std::size_t kPieceBlockBytes = std::size_t{1} << 20;
-
 }  // namespace
 
 std::vector<LocalPiece> find_pieces(const Octree& tree, int shard_depth, int owner, CollapseCounts& collapses) {
@@ -143,17 +141,10 @@ void describe_binary(const Octree& tree, int stop_depth, LocalPiece& local) {
   }
 }
 
-void stream_ot(const Octree& tree, const LocalPiece& piece, const ByteSink& sink) {
-  BlockWriter out(kPieceBlockBytes, sink);
-  write_ot_nodes(tree, piece.node, out);
-  out.finish();
-}
+void stream_ot(const Octree& tree, const LocalPiece& piece, BlockWriter& out) { write_ot_nodes(tree, piece.node, out); }
 
-void stream_bt(const Octree& tree, int stop_depth, const LocalPiece& piece, const ByteSink& sink) {
-  if (piece.piece.bt_leaf) return;
-  BlockWriter out(kPieceBlockBytes, sink);
-  write_bt_records(tree, piece.node, piece.piece.depth, stop_depth, out);
-  out.finish();
+void stream_bt(const Octree& tree, int stop_depth, const LocalPiece& piece, BlockWriter& out) {
+  if (!piece.piece.bt_leaf) write_bt_records(tree, piece.node, piece.piece.depth, stop_depth, out);
 }
 
 void BlockWriter::write(std::span<const char> bytes) {

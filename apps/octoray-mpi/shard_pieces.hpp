@@ -51,12 +51,8 @@ void describe_binary(const Octree& tree, int stop_depth, LocalPiece& piece);
 
 using ByteSink = std::function<void(std::span<const char>)>;
 
-/// The piece's subtree as .ot nodes (float log-odds, child mask), in pre-order.
-void stream_ot(const Octree& tree, const LocalPiece& piece, const ByteSink& sink);
-/// The piece's subtree as .bt records (2 bytes an inner node), in pre-order.
-void stream_bt(const Octree& tree, int stop_depth, const LocalPiece& piece, const ByteSink& sink);
-
-/// Collects bytes into blocks of at most `block_bytes` for `sink`; finish() sends the rest.
+/// Collects bytes into blocks of `block_bytes` for `sink` (one message or one file write
+/// each, not one per node); finish() sends the rest.
 class BlockWriter {
  public:
   BlockWriter(std::size_t block_bytes, ByteSink sink) : block_bytes_(block_bytes), sink_(std::move(sink)) {
@@ -70,5 +66,10 @@ class BlockWriter {
   ByteSink sink_;
   std::vector<char> block_;
 };
+
+/// The piece's subtree as .ot nodes (float log-odds, child mask), in pre-order.
+void stream_ot(const Octree& tree, const LocalPiece& piece, BlockWriter& out);
+/// The piece's subtree as .bt records (2 bytes an inner node), in pre-order.
+void stream_bt(const Octree& tree, int stop_depth, const LocalPiece& piece, BlockWriter& out);
 
 }  // namespace octoray::mpi

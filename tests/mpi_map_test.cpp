@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// octoray-mpi on 1 to 4 ranks (more ranks than cores: --oversubscribe) writes the bytes
+// `octoray map` writes, .ot and .bt, at shard depths where the map spans few shards and
+// where free space collapses into leaves above the shard depth; a corrupt scan on one rank ends every
+// rank with one message naming the rank and the file, exit 2 and no output.
+#include "support/cli_expect.hpp"
+#include "support/octomap_oracle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <string>
+#include <vector>
+
+namespace octoray::test {
+namespace {
+
+std::string ouster_scans() { return test_data_dir() + "/ouster-os1-128/scans.graph"; }
+
+CommandResult run_mpi(int ranks, const std::vector<std::string>& args) {
+  // --allow-run-as-root: CI runs as root; Open MPI refuses root without it.
+  std::vector<std::string> command{"--oversubscribe", "--allow-run-as-root", "-n", std::to_string(ranks),
+                                   OCTORAY_MPI_PATH};
+  command.insert(command.end(), args.begin(), args.end());
+  return run_program(OCTORAY_MPIEXEC_PATH, command);
+}
+
+class MpiMapTest : public ::testing::TestWithParam<int> {};
+
+/// `octoray map` and octoray-mpi with `ranks` on the same inputs, .ot and .bt, at each depth.
+void expect_same_files(const ScratchDir& dir, int ranks, const std::vector<std::string>& inputs,
+                       const std::vector<std::string>& options, const std::vector<std::string>& shard_depths) {
+  for (const std::string extension : {".ot", ".bt"}) {
+    std::vector<std::string> map_args{"map"};
+    map_args.insert(map_args.end(), inputs.begin(), inputs.end());
+    map_args.insert(map_args.end(), {"-o", dir / ("single" + extension)});
+    map_args.insert(map_args.end(), options.begin(), options.end());
+    const CommandResult single = run_octoray(map_args);
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const std::string expected = read_file_bytes(dir / ("single" + extension));
+    for (const std::string& depth : shard_depths) {
+      const std::string output = dir / ("ranks" + depth + extension);
+      std::vector<std::string> args = inputs;
+      args.insert(args.end(), {"-o", output, "--shard-depth", depth});
+      args.insert(args.end(), options.begin(), options.end());
+      const CommandResult distributed = run_mpi(ranks, args);
+      ASSERT_EQ(distributed.exit_code, 0) << distributed.err;
+      EXPECT_TRUE(std::regex_search(distributed.out, std::regex("\n  ranks +" + std::to_string(ranks) + "\n")))
+          << distributed.out;
+      EXPECT_TRUE(read_file_bytes(output) == expected)
+          << extension << " at shard depth " << depth << " on " << ranks << " ranks differs";
+    }
+  }
+}
+
+// At depth 15 the Ouster map at 0.4 m has pruned leaves above the shard depth (at depths 13
+// and 14), rebuilt from the shards' nodes by TopTree.
+TEST_P(MpiMapTest, OusterScansGiveTheSingleProcessBytes) {
+  ScratchDir dir;
+  expect_same_files(dir, GetParam(), {ouster_scans()}, {"--resolution", "0.4", "--max-range", "30", "--threads", "1"},
+                    {"15"});
+}
+
+// A simulated log of 5 scans: rounds of several scans a rank, the last one short; at depth 8
+// the map spans a few shards (the 8 around the first sensor pose are 51 m cubes), at depth 15
+// it has pruned leaves above the shard depth (at depth 14).
+TEST_P(MpiMapTest, SimulatedLogGivesTheSingleProcessBytes) {
+  ScratchDir dir;
+  ASSERT_EQ(run_octoray({"map", ouster_scans(), "-o", dir / "world.bt", "--resolution", "0.4", "--max-range", "30"})
+                .exit_code,
+            0);
+  const CommandResult simulated = run_octoray({"simulate", "--world", dir / "world.bt", "-o", dir / "log.graph",
+                                               "--scans", "5", "--beams", "16", "--azimuths", "360", "--max-range",
+                                               "30", "--seed", "3"});
+  ASSERT_EQ(simulated.exit_code, 0) << simulated.err;
+  expect_same_files(dir, GetParam(), {dir / "log.graph"}, {"--resolution", "0.2", "--threads", "1"}, {"8", "15"});
+}
+
+INSTANTIATE_TEST_SUITE_P(Ranks, MpiMapTest, ::testing::Values(1, 2, 3, 4),
+                         [](const ::testing::TestParamInfo<int>& info) { return std::to_string(info.param); });
+
+// The Ouster log's 3 scans and then a corrupt .xyz: scan 3, rank 1's on 2 ranks.
+TEST(MpiMapErrors, CorruptScanOnOneRankEndsEveryRank) {
+  ScratchDir dir;
+  write_text(dir / "bad.xyz", "1 2 3\n4 5 6\n7 8 x\n");
+  const CommandResult result =
+      run_mpi(2, {ouster_scans(), dir / "bad.xyz", "-o", dir / "out.bt", "--resolution", "0.4", "--threads", "1"});
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  // mpirun adds its own lines about the non-zero exit; octoray's is one line.
+  const std::string expected = "octoray: rank 1: " + (dir / "bad.xyz") + ":3: bad number 'x'\n";
+  EXPECT_EQ(result.err.rfind(expected, 0), 0u) << result.err;
+  EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"bad.xyz"}));
+}
+
+TEST(MpiMapErrors, OptionsThatAreNotDistributedAreRefused) {
+  ScratchDir dir;
+  const CommandResult mls = run_mpi(2, {ouster_scans(), "-o", dir / "out.bt", "--mls", dir / "out.mls"});
+  EXPECT_EQ(mls.exit_code, 2);
+  EXPECT_EQ(mls.err.rfind("octoray: rank 0: --mls: not distributed", 0), 0u) << mls.err;
+  const CommandResult resume = run_mpi(1, {ouster_scans(), "-o", dir / "out.bt", "--resume"});
+  EXPECT_EQ(resume.exit_code, 2);
+  EXPECT_EQ(resume.err.rfind("octoray: ", 0), 0u) << resume.err;
+  EXPECT_TRUE(files_in(dir.path()).empty());
+}
+
+}  // namespace
+}  // namespace octoray::test
