@@ -30,37 +30,49 @@ bool collapsible(const std::array<std::optional<Shape>, 8>& children) {
   return true;
 }
 
-Shape unstopped_shape(const Octree& tree, NodeRef ref, int depth, CollapseCounts& collapses) {
+/// Also counts the subtree's nodes into `nodes`.
+Shape unstopped_shape(const Octree& tree, NodeRef ref, int depth, CollapseCounts& collapses, uint64_t& nodes) {
+  nodes += 1;
   if (!tree.has_children(ref)) return {true, max_likelihood(tree, tree.log_odds(ref))};
   std::array<std::optional<Shape>, 8> children;
   for (int i = 0; i < 8; ++i)
-    if (tree.child_exists(ref, i)) children[i] = unstopped_shape(tree, tree.child(ref, i), depth + 1, collapses);
+    if (tree.child_exists(ref, i))
+      children[i] = unstopped_shape(tree, tree.child(ref, i), depth + 1, collapses, nodes);
   if (depth == 0 || !collapsible(children)) return {};
   ++collapses[depth];
   return {true, children[0]->value};
 }
 
-/// The .bt shape of a node when prune() stops at `stop_depth`: nodes at or above it keep
-/// their children.
-Shape stopped_shape(const Octree& tree, NodeRef ref, int depth, int stop_depth) {
-  if (!tree.has_children(ref)) return {true, max_likelihood(tree, tree.log_odds(ref))};
-  if (depth <= stop_depth) return {};
+/// Appends the .bt records of the node's subtree to `bytes` as writeBinary's prune, stopped
+/// at `stop_depth`, leaves it (a node that collapses takes its records back); adds its
+/// nodes in the .bt to `nodes`. One walk: the parent's record waits for its children.
+Shape binary_records(const Octree& tree, NodeRef ref, int depth, int stop_depth, std::vector<char>& bytes,
+                     uint64_t& nodes) {
+  if (!tree.has_children(ref)) {
+    nodes += 1;
+    return {true, max_likelihood(tree, tree.log_odds(ref))};
+  }
+  const std::size_t at = bytes.size();
+  bytes.resize(at + 2);
+  uint64_t below = 0;
   std::array<std::optional<Shape>, 8> children;
-  for (int i = 0; i < 8; ++i)
-    if (tree.child_exists(ref, i)) children[i] = stopped_shape(tree, tree.child(ref, i), depth + 1, stop_depth);
-  return collapsible(children) ? Shape{true, children[0]->value} : Shape{};
-}
-
-/// Nodes and record bytes of the .bt subtree of an inner (.bt) node.
-void count_binary(const Octree& tree, NodeRef ref, int depth, int stop_depth, Piece& piece) {
-  piece.bt_nodes += 1;
-  piece.bt_bytes += 2;
+  uint8_t bits[2] = {0, 0};
+  // 2 bits a child, children 0-3 then 4-7: free leaf 01, occupied leaf 10, inner 11.
   for (int i = 0; i < 8; ++i) {
     if (!tree.child_exists(ref, i)) continue;
-    const NodeRef child = tree.child(ref, i);
-    if (stopped_shape(tree, child, depth + 1, stop_depth).leaf) piece.bt_nodes += 1;
-    else count_binary(tree, child, depth + 1, stop_depth, piece);
+    children[i] = binary_records(tree, tree.child(ref, i), depth + 1, stop_depth, bytes, below);
+    const unsigned code = !children[i]->leaf ? 3u : (tree.is_occupied(children[i]->value) ? 2u : 1u);
+    bits[i / 4] |= static_cast<uint8_t>(code << (2 * (i % 4)));
   }
+  if (depth > stop_depth && collapsible(children)) {
+    bytes.resize(at);  // a leaf now: its records and its children's go
+    nodes += 1;
+    return {true, children[0]->value};
+  }
+  bytes[at] = static_cast<char>(bits[0]);
+  bytes[at + 1] = static_cast<char>(bits[1]);
+  nodes += 1 + below;
+  return {};
 }
 
 void find(const Octree& tree, NodeRef ref, int depth, uint64_t prefix, int shard_depth, int owner,
@@ -78,33 +90,10 @@ void find(const Octree& tree, NodeRef ref, int depth, uint64_t prefix, int shard
   piece.owner = owner;
   piece.log_odds = tree.log_odds(ref);
   piece.leaf = !tree.has_children(ref);
-  const Shape shape = unstopped_shape(tree, ref, depth, collapses);
+  const Shape shape = unstopped_shape(tree, ref, depth, collapses, piece.nodes);
   piece.ml_leaf = shape.leaf;
   piece.ml_value = shape.value;
-  const auto count = [&](auto& self, NodeRef node) -> uint64_t {
-    uint64_t n = 1;
-    for (int i = 0; i < 8; ++i)
-      if (tree.child_exists(node, i)) n += self(self, tree.child(node, i));
-    return n;
-  };
-  piece.nodes = count(count, ref);
   pieces.push_back(LocalPiece{piece, ref});
-}
-
-void write_bt_records(const Octree& tree, NodeRef ref, int depth, int stop_depth, BlockWriter& out) {
-  std::array<std::optional<Shape>, 8> children;
-  uint8_t bits[2] = {0, 0};
-  // 2 bits a child, children 0-3 then 4-7: free leaf 01, occupied leaf 10, inner 11.
-  for (int i = 0; i < 8; ++i) {
-    if (!tree.child_exists(ref, i)) continue;
-    children[i] = stopped_shape(tree, tree.child(ref, i), depth + 1, stop_depth);
-    const unsigned code = !children[i]->leaf ? 3u : (tree.is_occupied(children[i]->value) ? 2u : 1u);
-    bits[i / 4] |= static_cast<uint8_t>(code << (2 * (i % 4)));
-  }
-  const char record[2] = {static_cast<char>(bits[0]), static_cast<char>(bits[1])};
-  out.write(record);
-  for (int i = 0; i < 8; ++i)
-    if (children[i] && !children[i]->leaf) write_bt_records(tree, tree.child(ref, i), depth + 1, stop_depth, out);
 }
 
 void write_ot_nodes(const Octree& tree, NodeRef ref, BlockWriter& out) {
@@ -130,21 +119,21 @@ std::vector<LocalPiece> find_pieces(const Octree& tree, int shard_depth, int own
 
 void describe_binary(const Octree& tree, int stop_depth, LocalPiece& local) {
   Piece& piece = local.piece;
-  const Shape shape = stopped_shape(tree, local.node, piece.depth, stop_depth);
+  std::vector<char> bytes;
+  piece.bt_nodes = 0;
+  const Shape shape = binary_records(tree, local.node, piece.depth, stop_depth, bytes, piece.bt_nodes);
   piece.bt_leaf = shape.leaf;
-  piece.bt_nodes = piece.bt_bytes = 0;
-  if (shape.leaf) {
-    piece.ml_value = shape.value;
-    piece.bt_nodes = 1;
-  } else {
-    count_binary(tree, local.node, piece.depth, stop_depth, piece);
-  }
+  if (shape.leaf) piece.ml_value = shape.value;
+  piece.bt_bytes = bytes.size();
 }
 
 void stream_ot(const Octree& tree, const LocalPiece& piece, BlockWriter& out) { write_ot_nodes(tree, piece.node, out); }
 
 void stream_bt(const Octree& tree, int stop_depth, const LocalPiece& piece, BlockWriter& out) {
-  if (!piece.piece.bt_leaf) write_bt_records(tree, piece.node, piece.piece.depth, stop_depth, out);
+  std::vector<char> bytes;
+  uint64_t nodes = 0;
+  binary_records(tree, piece.node, piece.piece.depth, stop_depth, bytes, nodes);
+  out.write(bytes);
 }
 
 void BlockWriter::write(std::span<const char> bytes) {

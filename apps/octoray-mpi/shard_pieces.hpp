@@ -69,7 +69,8 @@ class BlockWriter {
 
 /// The piece's subtree as .ot nodes (float log-odds, child mask), in pre-order.
 void stream_ot(const Octree& tree, const LocalPiece& piece, BlockWriter& out);
-/// The piece's subtree as .bt records (2 bytes an inner node), in pre-order.
+/// The piece's subtree as .bt records (2 bytes an inner node), in pre-order; holds one
+/// piece's records at a time (a node's record is known only after its children's).
 void stream_bt(const Octree& tree, int stop_depth, const LocalPiece& piece, BlockWriter& out);
 
 }  // namespace octoray::mpi
