@@ -90,48 +90,62 @@ void RankMapper::map(ScanDealer& dealer) {
 void RankMapper::exchange_and_merge(const std::vector<VoxelUpdate>& updates) {
   auto start = std::chrono::steady_clock::now();
   const auto n = static_cast<std::size_t>(ranks_);
-  // Grouped by owner, each group keeping the scan's sorted order.
-  std::vector<int> owner_of(updates.size());
+  // The sorted updates fall in runs of one shard each: grouped by owner run by run, each
+  // owner's part keeps the scan's order.
+  struct Run {
+    std::size_t begin, end;
+    int owner;
+  };
+  std::vector<Run> runs;
   std::vector<int> send_counts(n, 0), send_offsets(n, 0), receive_counts(n, 0), receive_offsets(n, 0);
-  ShardId shard = ~ShardId{0};
-  int owner = 0;
-  for (std::size_t i = 0; i < updates.size(); ++i) {
-    if (const ShardId s = shards_.shard_of(updates[i]); s != shard) {
-      shard = s;
-      owner = shards_.owner(s);
-    }
-    owner_of[i] = owner;
-    ++send_counts[static_cast<std::size_t>(owner)];
+  for (std::size_t begin = 0; begin < updates.size();) {
+    const ShardId shard = shards_.shard_of(updates[begin]);
+    std::size_t end = begin + 1;
+    while (end < updates.size() && shards_.shard_of(updates[end]) == shard) ++end;
+    runs.push_back(Run{begin, end, shards_.owner(shard)});
+    send_counts[static_cast<std::size_t>(runs.back().owner)] += static_cast<int>(end - begin);
+    begin = end;
   }
   for (std::size_t r = 1; r < n; ++r) send_offsets[r] = send_offsets[r - 1] + send_counts[r - 1];
-  std::vector<VoxelUpdate> sending(updates.size());
+  sending_.resize(updates.size());  // keeps its capacity from round to round
   std::vector<int> fill = send_offsets;
-  for (std::size_t i = 0; i < updates.size(); ++i) sending[static_cast<std::size_t>(fill[owner_of[i]]++)] = updates[i];
+  for (const Run& run : runs) {
+    std::copy(updates.begin() + static_cast<std::ptrdiff_t>(run.begin),
+              updates.begin() + static_cast<std::ptrdiff_t>(run.end),
+              sending_.begin() + fill[static_cast<std::size_t>(run.owner)]);
+    fill[static_cast<std::size_t>(run.owner)] += static_cast<int>(run.end - run.begin);
+  }
   for (std::size_t r = 0; r < n; ++r)
     if (static_cast<int>(r) != rank_) traffic_.bytes_sent += sizeof(VoxelUpdate) * send_counts[r];
 
+  // This rank's own part is merged from sending_, not copied through MPI.
+  const auto self = static_cast<std::size_t>(rank_);
+  const int own_count = send_counts[self];
+  send_counts[self] = 0;
   check_mpi(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
   std::size_t receiving_total = static_cast<std::size_t>(receive_counts[0]);
   for (std::size_t r = 1; r < n; ++r) {
     receive_offsets[r] = as_count(static_cast<std::size_t>(receive_offsets[r - 1]) + receive_counts[r - 1]);
     receiving_total += static_cast<std::size_t>(receive_counts[r]);
   }
-  std::vector<VoxelUpdate> received(receiving_total);
-  check_mpi(MPI_Alltoallv(sending.data(), send_counts.data(), send_offsets.data(), MPI_UINT64_T, received.data(),
+  received_.resize(receiving_total);
+  check_mpi(MPI_Alltoallv(sending_.data(), send_counts.data(), send_offsets.data(), MPI_UINT64_T, received_.data(),
                           receive_counts.data(), receive_offsets.data(), MPI_UINT64_T, comm_),
             "MPI_Alltoallv");
   times_.exchange_s += seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  traffic_.updates_owned += received.size();
+  traffic_.updates_owned += received_.size() + static_cast<std::size_t>(own_count);
   all_or_none(comm_, [&] {
     // Rank r sent the round's r-th scan: merging in rank order is merging in scan order.
     arena_.execute([&] {
-      for (std::size_t r = 0; r < n; ++r)
-        detail::apply_updates(tree_,
-                              std::span<const VoxelUpdate>(received.data() + receive_offsets[r],
-                                                           static_cast<std::size_t>(receive_counts[r])),
-                              parallel_merge_);
+      for (std::size_t r = 0; r < n; ++r) {
+        const std::span<const VoxelUpdate> part =
+            r == self ? std::span<const VoxelUpdate>(sending_.data() + send_offsets[r], static_cast<std::size_t>(own_count))
+                      : std::span<const VoxelUpdate>(received_.data() + receive_offsets[r],
+                                                     static_cast<std::size_t>(receive_counts[r]));
+        detail::apply_updates(tree_, part, parallel_merge_);
+      }
     });
   });
   times_.merge_s += seconds_since(start);

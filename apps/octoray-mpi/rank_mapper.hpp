@@ -62,6 +62,8 @@ class RankMapper {
   tbb::task_arena arena_;
   std::unique_ptr<detail::UpdateStage> stage_;
   detail::ScanUpdates computed_;
+  /// This round's updates grouped by owner, and those this rank owns (one scan's worth).
+  std::vector<detail::VoxelUpdate> sending_, received_;
   Octree tree_;
   ShardTable shards_;
   InsertStats stats_;
