@@ -2,14 +2,21 @@
 // octoray-mpi on 1 to 4 ranks (more ranks than cores: --oversubscribe) writes the bytes
 // `octoray map` writes, .ot and .bt, at shard depths where the map spans few shards and
 // where free space collapses into leaves above the shard depth; a corrupt scan on one rank ends every
-// rank with one message naming the rank and the file, exit 2 and no output.
+// rank with one message naming the rank and the file, exit 2 and no output; a killed rank
+// ends the job (mpirun's doing) without output.
 #include "support/cli_expect.hpp"
 #include "support/octomap_oracle.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace octoray::test {
@@ -90,6 +97,48 @@ TEST(MpiMapErrors, CorruptScanOnOneRankEndsEveryRank) {
   const std::string expected = "octoray: rank 1: " + (dir / "bad.xyz") + ":3: bad number 'x'\n";
   EXPECT_EQ(result.err.rfind(expected, 0), 0u) << result.err;
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"bad.xyz"}));
+}
+
+/// The processes whose parent is `parent` (mpirun's ranks on this machine), lowest pid first.
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> children;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    if (!std::getline(stat, line)) continue;
+    // pid (comm) state ppid ...: comm may hold spaces, so read after the last ')'.
+    std::istringstream rest(line.substr(line.rfind(')') + 1));
+    std::string state;
+    pid_t ppid = 0;
+    if (rest >> state >> ppid && ppid == parent) children.push_back(std::stoi(entry.path().filename().string()));
+  }
+  std::sort(children.begin(), children.end());
+  return children;
+}
+
+// MPI's default error handler: a rank killed mid-run makes mpirun end the others. The log is
+// the Ouster scans 10 times at 0.05 m, far longer than the second the kill waits.
+TEST(MpiMapErrors, KilledRankEndsTheJobWithoutOutput) {
+  ScratchDir dir;
+  std::vector<std::string> args{"--oversubscribe", "--allow-run-as-root", "-n", "2", OCTORAY_MPI_PATH};
+  for (int i = 0; i < 10; ++i) args.push_back(ouster_scans());
+  args.insert(args.end(), {"-o", dir / "out.bt", "--resolution", "0.05", "--max-range", "30", "--threads", "1"});
+  const std::string err_path = dir / "mpirun.err";
+  const pid_t mpirun = spawn_program(OCTORAY_MPIEXEC_PATH, args, err_path);
+  std::vector<pid_t> ranks;
+  for (int tries = 0; tries < 2000 && ranks.size() < 2; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ranks = children_of(mpirun);
+  }
+  ASSERT_EQ(ranks.size(), 2u);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  kill(ranks[1], SIGKILL);
+  const int exit_code = wait_exit_within(mpirun, 60);
+  const std::string err = read_file_bytes(err_path);
+  EXPECT_NE(exit_code, 0) << err;
+  EXPECT_NE(exit_code, -1) << "mpirun did not end within 60 s of the kill";
+  EXPECT_NE(err.find("exited on signal 9"), std::string::npos) << err;
+  EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"mpirun.err"}));
 }
 
 TEST(MpiMapErrors, OptionsThatAreNotDistributedAreRefused) {

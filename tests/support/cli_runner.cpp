@@ -43,7 +43,11 @@ CommandResult run_octoray(const std::vector<std::string>& args) { return run_pro
 std::string octoray_cli_path() { return OCTORAY_CLI_PATH; }
 
 pid_t spawn_octoray(const std::vector<std::string>& args, const std::string& err_path) {
-  std::vector<std::string> words{octoray_cli_path()};
+  return spawn_program(octoray_cli_path(), args, err_path);
+}
+
+pid_t spawn_program(const std::string& program, const std::vector<std::string>& args, const std::string& err_path) {
+  std::vector<std::string> words{program};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& word : words) argv.push_back(word.data());

@@ -26,6 +26,9 @@ std::string octoray_cli_path();
 /// Starts the CLI without waiting for it; its stdout is discarded, its stderr goes to
 /// `err_path`.
 pid_t spawn_octoray(const std::vector<std::string>& args, const std::string& err_path = "/dev/null");
+/// spawn_octoray for any program (a path, not searched in PATH).
+pid_t spawn_program(const std::string& program, const std::vector<std::string>& args,
+                    const std::string& err_path = "/dev/null");
 /// Waits up to `seconds` for `pid` to end: its exit code (128 + N when killed by signal N),
 /// or -1 when it was still running (it is then killed with SIGKILL and reaped).
 int wait_exit_within(pid_t pid, double seconds);
