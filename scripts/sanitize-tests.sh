@@ -9,8 +9,10 @@ cd "$(dirname "$0")/.."
 build_dir="${BUILD_DIR:-build-asan}"
 jobs="${JOBS:-2}"
 
+# octoray-mpi is left out: its ranks run inside Open MPI's runtime (mpirun, its libraries),
+# which is not built with the sanitizers; the plain build tests it.
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DOCTORAY_SANITIZE=ON -DOCTORAY_BUILD_BENCH=OFF
+  -DOCTORAY_SANITIZE=ON -DOCTORAY_BUILD_BENCH=OFF -DOCTORAY_MPI=OFF
 cmake --build "$build_dir" -j "$jobs"
 
 # Leaks count as failures; a report names its source line and aborts the test.
