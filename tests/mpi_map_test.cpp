@@ -3,7 +3,7 @@
 // `octoray map` writes, .ot and .bt, at shard depths where the map spans few shards and
 // where free space collapses into leaves above the shard depth; a corrupt scan on one rank ends every
 // rank with one message naming the rank and the file, exit 2 and no output; a killed rank
-// ends the job (mpirun's doing) without output.
+// ends the job (mpirun's doing) without output; a checkpointed job resumes to the same bytes.
 #include "support/cli_expect.hpp"
 #include "support/octomap_oracle.hpp"
 
@@ -141,14 +141,54 @@ TEST(MpiMapErrors, KilledRankEndsTheJobWithoutOutput) {
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"mpirun.err"}));
 }
 
-TEST(MpiMapErrors, OptionsThatAreNotDistributedAreRefused) {
+// --checkpoint-every 2 on 2 ranks: a simulated log of 5 scans, then an .xyz that is corrupt
+// (scan 5, rank 1's). The job fails in its third round with checkpoints after 2 and 4 scans;
+// with the .xyz mended (same size, so the same parameters), --resume goes on from the last
+// one and writes the bytes `octoray map` writes for the mended inputs, then removes them.
+TEST(MpiMapCheckpoints, ResumedJobWritesTheSingleProcessBytes) {
+  ScratchDir dir;
+  ASSERT_EQ(run_octoray({"map", ouster_scans(), "-o", dir / "world.bt", "--resolution", "0.4", "--max-range", "30"})
+                .exit_code,
+            0);
+  ASSERT_EQ(run_octoray({"simulate", "--world", dir / "world.bt", "-o", dir / "log.graph", "--scans", "5", "--beams",
+                         "16", "--azimuths", "360", "--max-range", "30", "--seed", "3"})
+                .exit_code,
+            0);
+  std::filesystem::remove(dir / "world.bt");
+  write_text(dir / "tail.xyz", "1 2 3\n4 5 6\n7 8 x\n");
+  const std::vector<std::string> args{dir / "log.graph", dir / "tail.xyz", "-o",      dir / "m.ot",
+                                      "--resolution",    "0.2",            "--threads", "1",
+                                      "--checkpoint-every", "2"};
+  const CommandResult failed = run_mpi(2, args);
+  ASSERT_EQ(failed.exit_code, 2) << failed.err;
+  std::set<std::string> checkpointed{"log.graph", "tail.xyz", "m.ot.mpi-shards"};
+  for (const std::string rank : {"0", "1"}) {
+    for (const std::string set : {"even", "odd"}) {
+      const std::string sidecar = "m.ot.rank-" + rank + "." + set + ".checkpoint";
+      checkpointed.insert({sidecar, sidecar + "-a.ot"});
+    }
+  }
+  EXPECT_EQ(files_in(dir.path()), checkpointed);
+
+  write_text(dir / "tail.xyz", "1 2 3\n4 5 6\n7 8 9\n");
+  std::vector<std::string> resume_args = args;
+  resume_args.push_back("--resume");
+  const CommandResult resumed = run_mpi(2, resume_args);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("resuming after 4 scans\n"), std::string::npos) << resumed.out;
+  EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"log.graph", "tail.xyz", "m.ot"}));
+  ASSERT_EQ(run_octoray({"map", dir / "log.graph", dir / "tail.xyz", "-o", dir / "single.ot", "--resolution", "0.2",
+                         "--threads", "1"})
+                .exit_code,
+            0);
+  EXPECT_TRUE(read_file_bytes(dir / "m.ot") == read_file_bytes(dir / "single.ot"));
+}
+
+TEST(MpiMapErrors, MlsIsRefused) {
   ScratchDir dir;
   const CommandResult mls = run_mpi(2, {ouster_scans(), "-o", dir / "out.bt", "--mls", dir / "out.mls"});
   EXPECT_EQ(mls.exit_code, 2);
   EXPECT_EQ(mls.err.rfind("octoray: rank 0: --mls: not distributed", 0), 0u) << mls.err;
-  const CommandResult resume = run_mpi(1, {ouster_scans(), "-o", dir / "out.bt", "--resume"});
-  EXPECT_EQ(resume.exit_code, 2);
-  EXPECT_EQ(resume.err.rfind("octoray: ", 0), 0u) << resume.err;
   EXPECT_TRUE(files_in(dir.path()).empty());
 }
 

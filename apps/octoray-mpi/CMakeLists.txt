@@ -9,7 +9,8 @@ add_executable(octoray_mpi
   shard_pieces.cpp
   top_tree.cpp
   distributed_file.cpp
-  rank_summary.cpp)
+  rank_summary.cpp
+  rank_checkpoints.cpp)
 set_target_properties(octoray_mpi PROPERTIES OUTPUT_NAME octoray-mpi)
 # Part of the project: it runs the library's stages (src/core) and atomic writes (src/io).
 target_include_directories(octoray_mpi PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -3,6 +3,7 @@
 // failure ends every rank: agreed failures through all_or_none, the rest by MPI_Abort.
 #include "distributed_file.hpp"
 #include "rank_agreement.hpp"
+#include "rank_checkpoints.hpp"
 #include "rank_mapper.hpp"
 #include "rank_summary.hpp"
 #include "scan_dealer.hpp"
@@ -35,17 +36,32 @@ int run_mpi_map(const cli::MapArgs& args, int shard_depth, MPI_Comm comm) {
   MapConfig config;
   Backend backend = Backend::automatic;
   std::optional<RankMapper> mapper;
+  std::optional<RankCheckpoints> checkpoints;
   all_or_none(comm, [&] {
     if (!args.mls.path.empty()) throw std::invalid_argument("--mls: not distributed; use octoray map for MLS maps");
     config = cli::check_before_mapping(args);
     const Backend requested = *parse_backend(args.backend);  // CLI11 checked the name
     backend = resolve_backend(requested);
     mapper.emplace(config, backend, args.threads, args.device_index, shard_depth, comm);
+    if (args.checkpoint_every > 0 || args.resume)
+      checkpoints.emplace(args.output, cli::map_parameters(args, config), shard_depth, comm);
     if (rank == 0 && requested == Backend::automatic) std::cout << explain_backend(requested) << "\n";
   });
+  std::uint64_t scans_done = 0;
+  if (args.resume) {
+    RankCheckpoints::Resumed resumed = checkpoints->resume(config.resolution_m, to_log_odds(config));
+    scans_done = resumed.scans_done;
+    mapper->resume(std::move(resumed.tree), std::move(resumed.shards), scans_done);
+    if (rank == 0) std::cout << "resuming after " << scans_done << " scans\n";
+  }
 
-  ScanDealer dealer(args, rank, ranks);
-  mapper->map(dealer);
+  ScanDealer dealer(args, rank, ranks, scans_done);
+  mapper->map(dealer, [&](std::uint64_t done) {
+    // A checkpoint at the end of each round that reaches a multiple of --checkpoint-every.
+    if (args.checkpoint_every > 0 && done / args.checkpoint_every > scans_done / args.checkpoint_every)
+      checkpoints->write(mapper->tree(), mapper->shards(), done);
+    scans_done = done;
+  });
 
   const auto write_start = std::chrono::steady_clock::now();
   const uint64_t node_count = write_distributed_tree(mapper->tree(), shard_depth, comm, args.output);
@@ -53,6 +69,7 @@ int run_mpi_map(const cli::MapArgs& args, int shard_depth, MPI_Comm comm) {
                     seconds_since(start), mapper->tree().memory_bytes(), cli::peak_memory_bytes()};
   print_rank_summary(std::cout, {args.output, config.resolution_m, std::string(to_string(backend)), shard_depth, node_count},
                      report, comm);
+  if (checkpoints) checkpoints->remove();
   return cli::kExitOk;
 }
 
@@ -68,7 +85,13 @@ int run(int argc, char** argv, MPI_Comm comm) {
                  "the same file")
       ->check(CLI::Range(1, kTreeDepth - 1))
       ->capture_default_str();
-  app.footer("--checkpoint-every, --resume and --mls of `octoray map` are not distributed (docs/distributed.md).");
+  app.add_option("--checkpoint-every", args.checkpoint_every,
+                 "Each rank writes its part of the map (OUTPUT.rank-R.even/.odd.checkpoint) at the end of the round "
+                 "that reaches every N scans")
+      ->check(cli::at_least(1));
+  app.add_flag("--resume", args.resume,
+               "Continue a killed job from the last checkpoint every rank holds (same arguments, same rank count)");
+  app.footer("--mls of `octoray map` is not distributed (docs/distributed.md).");
   cli::add_help_footers(app);
   try {
     app.parse(argc, argv);

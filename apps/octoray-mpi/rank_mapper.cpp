@@ -58,8 +58,15 @@ RankMapper::RankMapper(const MapConfig& config, Backend backend, int threads, in
   shards_ = ShardTable(shard_depth, ranks_);
 }
 
-void RankMapper::map(ScanDealer& dealer) {
-  for (bool first_round = true;; first_round = false) {
+void RankMapper::resume(Octree tree, ShardTable shards, std::uint64_t scans_done) {
+  tree_ = std::move(tree);
+  shards_ = std::move(shards);
+  balanced_ = true;
+  scans_done_ = scans_done;
+}
+
+void RankMapper::map(ScanDealer& dealer, const std::function<void(std::uint64_t scans_done)>& after_round) {
+  for (;;) {
     bool has_scan = false;
     all_or_none(comm_, [&] {
       std::optional<DealtScan> dealt = dealer.next();
@@ -79,11 +86,14 @@ void RankMapper::map(ScanDealer& dealer) {
                   << computed_.counters.rays << " rays dropped, their origin or end outside the key range (see "
                   << "--origin-shift)" << std::endl;
     });
-    int any_scan = has_scan ? 1 : 0;
-    check_mpi(MPI_Allreduce(MPI_IN_PLACE, &any_scan, 1, MPI_INT, MPI_MAX, comm_), "MPI_Allreduce");
-    if (!any_scan) return;
-    if (first_round) shards_.balance(gather_counts(comm_, ranks_, count_by_shard(shards_, computed_.updates)));
+    int round_scans = has_scan ? 1 : 0;
+    check_mpi(MPI_Allreduce(MPI_IN_PLACE, &round_scans, 1, MPI_INT, MPI_SUM, comm_), "MPI_Allreduce");
+    if (round_scans == 0) return;
+    if (!balanced_) shards_.balance(gather_counts(comm_, ranks_, count_by_shard(shards_, computed_.updates)));
+    balanced_ = true;
     exchange_and_merge(computed_.updates);
+    scans_done_ += static_cast<std::uint64_t>(round_scans);
+    after_round(scans_done_);
   }
 }
 

@@ -18,6 +18,7 @@
 #include <tbb/task_arena.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -41,9 +42,14 @@ class RankMapper {
   RankMapper(const MapConfig& config, Backend backend, int threads, int device_index, int shard_depth,
              MPI_Comm comm);
 
+  /// Goes on from a checkpoint: its tree holds the first `scans_done` scans' updates of this
+  /// rank's shards, and `shards` is the table the checkpointed run balanced.
+  void resume(Octree tree, ShardTable shards, std::uint64_t scans_done);
+
   /// Maps every scan of the log, a round of one scan a rank at a time, until no rank has a
-  /// scan left. A failure on any rank ends every rank with RankFailure.
-  void map(ScanDealer& dealer);
+  /// scan left; calls `after_round` (on every rank) with the scans done over all ranks. A
+  /// failure on any rank ends every rank with RankFailure.
+  void map(ScanDealer& dealer, const std::function<void(std::uint64_t scans_done)>& after_round);
 
   const Octree& tree() const { return tree_; }
   const ShardTable& shards() const { return shards_; }
@@ -66,6 +72,8 @@ class RankMapper {
   std::vector<detail::VoxelUpdate> sending_, received_;
   Octree tree_;
   ShardTable shards_;
+  bool balanced_ = false;  ///< the shard table is dealt (after the first round, or resumed)
+  std::uint64_t scans_done_ = 0;  ///< over all ranks
   InsertStats stats_;
   RankTimes times_;
   RankTraffic traffic_;

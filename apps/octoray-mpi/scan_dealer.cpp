@@ -5,8 +5,11 @@
 
 namespace octoray::mpi {
 
-ScanDealer::ScanDealer(const cli::MapArgs& args, int rank, int ranks)
-    : args_(args), options_(cli::source_options(args)), ranks_(ranks), target_(static_cast<std::uint64_t>(rank)) {}
+ScanDealer::ScanDealer(const cli::MapArgs& args, int rank, int ranks, std::uint64_t first_scan)
+    : args_(args),
+      options_(cli::source_options(args)),
+      ranks_(ranks),
+      target_(first_scan + static_cast<std::uint64_t>(rank)) {}
 
 std::optional<DealtScan> ScanDealer::next() {
   const auto start = std::chrono::steady_clock::now();

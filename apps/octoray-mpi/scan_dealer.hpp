@@ -23,7 +23,8 @@ struct DealtScan {
 
 class ScanDealer {
  public:
-  ScanDealer(const cli::MapArgs& args, int rank, int ranks);
+  /// Deals from scan `first_scan` of the log on (a resumed run: the scans its checkpoint holds).
+  ScanDealer(const cli::MapArgs& args, int rank, int ranks, std::uint64_t first_scan = 0);
   /// This rank's scan of the next round; nothing once the log ends before it. An input
   /// whose scan count is known and holds none of this rank's scans is not read. Throws
   /// IoError (naming the file) on bad input.

@@ -26,6 +26,10 @@ class ShardTable {
   /// so far (ties: the lowest rank). Every rank gets the same table from the same counts.
   void balance(std::vector<ShardCount> counts);
 
+  /// The balanced owners, to save with a checkpoint; assign() puts one back.
+  const std::unordered_map<ShardId, int>& balanced() const { return owners_; }
+  void assign(ShardId shard, int owner) { owners_[shard] = owner; }
+
   int shard_depth() const { return shard_depth_; }
   ShardId shard_of(detail::VoxelUpdate update) const { return (update >> 1) >> (3 * (kTreeDepth - shard_depth_)); }
   /// The balanced owner, or for a shard not counted in balance() the rank its id hashes to.

@@ -9,8 +9,10 @@ target_link_libraries(octoray_bench_runner PUBLIC octoray::octoray CLI11::CLI11 
 target_compile_options(octoray_bench_runner PRIVATE -Wall -Wextra)
 
 # What `octoray map` and `octoray-mpi` (apps/octoray-mpi) share: the map options and their
-# checks, the one error report, the summary's peak memory.
+# checks, the one error report, the summary's peak memory, checkpoints.
+find_package(ZLIB REQUIRED)  # checkpoint checksums
 add_library(octoray_map_args STATIC
+  checkpoint.cpp
   map_args.cpp
   map_options.cpp
   cli_checks.cpp
@@ -19,7 +21,7 @@ add_library(octoray_map_args STATIC
   map_summary.cpp
   devices_command.cpp)
 target_include_directories(octoray_map_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(octoray_map_args PUBLIC octoray::octoray CLI11::CLI11 TBB::tbb)
+target_link_libraries(octoray_map_args PUBLIC octoray::octoray CLI11::CLI11 TBB::tbb PRIVATE ZLIB::ZLIB)
 target_compile_options(octoray_map_args PRIVATE -Wall -Wextra)
 
 add_executable(octoray_cli
@@ -28,7 +30,6 @@ add_executable(octoray_cli
   map_command.cpp
   mls_command.cpp
   info_command.cpp
-  checkpoint.cpp
   stop_signal.cpp
   compare_command.cpp
   simulate_command.cpp
@@ -38,8 +39,7 @@ set_target_properties(octoray_cli PROPERTIES OUTPUT_NAME octoray)
 # The CLI is part of the project: it may use the library's private helpers (atomic writes,
 # stage timers) and its headers in src/.
 target_include_directories(octoray_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
-find_package(ZLIB REQUIRED)  # checkpoint checksums
-target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_map_args octoray_bench_runner CLI11::CLI11 TBB::tbb ZLIB::ZLIB)
+target_link_libraries(octoray_cli PRIVATE octoray::octoray octoray_map_args octoray_bench_runner CLI11::CLI11 TBB::tbb)
 target_compile_options(octoray_cli PRIVATE -Wall -Wextra)
 target_compile_definitions(octoray_cli PRIVATE OCTORAY_VERSION="${PROJECT_VERSION}")
 
