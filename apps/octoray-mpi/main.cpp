@@ -67,8 +67,8 @@ int run_mpi_map(const cli::MapArgs& args, int shard_depth, MPI_Comm comm) {
   const uint64_t node_count = write_distributed_tree(mapper->tree(), shard_depth, comm, args.output);
   RankReport report{mapper->stats(), mapper->times(), mapper->traffic(), dealer.read_s(), seconds_since(write_start),
                     seconds_since(start), mapper->tree().memory_bytes(), cli::peak_memory_bytes()};
-  print_rank_summary(std::cout, {args.output, config.resolution_m, std::string(to_string(backend)), shard_depth, node_count},
-                     report, comm);
+  const RunDescription run{args.output, config.resolution_m, std::string(to_string(backend)), shard_depth, node_count};
+  print_rank_summary(std::cout, run, report, comm);
   if (checkpoints) checkpoints->remove();
   return cli::kExitOk;
 }

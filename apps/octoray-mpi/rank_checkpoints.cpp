@@ -88,8 +88,9 @@ RankCheckpoints::Resumed RankCheckpoints::resume(double resolution_m, const LogO
       if (everywhere && candidate > best) best = candidate;
     }
     if (best == 0)
-      throw IoError(output_.string() + ": no checkpoint that every rank holds (" + rank_set(output_, rank_, 0).string() +
-                    ".checkpoint, " + rank_set(output_, rank_, 1).string() + ".checkpoint)");
+      throw IoError(output_.string() + ": no checkpoint that every rank holds (" +
+                    rank_set(output_, rank_, 0).string() + ".checkpoint, " + rank_set(output_, rank_, 1).string() +
+                    ".checkpoint)");
     std::ifstream in(shards_path());
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (!in.good() && !in.eof()) throw IoError(shards_path().string() + ": cannot read");

@@ -151,7 +151,8 @@ void RankMapper::exchange_and_merge(const std::vector<VoxelUpdate>& updates) {
     arena_.execute([&] {
       for (std::size_t r = 0; r < n; ++r) {
         const std::span<const VoxelUpdate> part =
-            r == self ? std::span<const VoxelUpdate>(sending_.data() + send_offsets[r], static_cast<std::size_t>(own_count))
+            r == self ? std::span<const VoxelUpdate>(sending_.data() + send_offsets[r],
+                                                     static_cast<std::size_t>(own_count))
                       : std::span<const VoxelUpdate>(received_.data() + receive_offsets[r],
                                                      static_cast<std::size_t>(receive_counts[r]));
         detail::apply_updates(tree_, part, parallel_merge_);

@@ -54,7 +54,9 @@ class TopTree {
   MlShape stopped(int node, int stop_depth);
   uint64_t count(int node, bool binary) const;
   void emit_node(int node, bool binary, const ByteSink& top, const std::function<void(const Piece&)>& piece) const;
-  float max_likelihood(float log_odds) const { return log_odds >= params_.occupied ? params_.clamp_max : params_.clamp_min; }
+  float max_likelihood(float log_odds) const {
+    return log_odds >= params_.occupied ? params_.clamp_max : params_.clamp_min;
+  }
 
   std::vector<Piece> pieces_;
   int shard_depth_;

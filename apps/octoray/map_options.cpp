@@ -50,7 +50,8 @@ void add_map_options(CLI::App& map, MapArgs& args) {
       ->check(finite_number());
   map.add_option("--pose", args.pose_file, "4x4 pose file of .ply/.xyz scans (finite numbers)");
   map.add_option("--origin-shift", args.origin_shift,
-                 "Subtract X Y Z from every point and sensor origin (e.g. UTM data); the tree is in shifted coordinates")
+                 "Subtract X Y Z from every point and sensor origin (e.g. UTM data); the tree is in shifted "
+                 "coordinates")
       ->check(finite_number());
 }
 
