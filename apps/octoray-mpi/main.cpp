@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// octoray-mpi: `octoray map` on N MPI ranks, the same file (docs/distributed.md). Every
+// failure ends every rank: agreed failures through all_or_none, the rest by MPI_Abort.
+#include "distributed_file.hpp"
+#include "rank_agreement.hpp"
+#include "rank_checkpoints.hpp"
+#include "rank_mapper.hpp"
+#include "rank_summary.hpp"
+#include "scan_dealer.hpp"
+
+#include "cli_checks.hpp"
+#include "commands.hpp"
+#include "map_args.hpp"
+#include "map_summary.hpp"
+
+#include "core/clock.hpp"
+
+#include <octoray/backend.hpp>
+
+#include <mpi.h>
+
+#include <iostream>
+#include <optional>
+
+namespace octoray::mpi {
+
+namespace {
+
+using detail::seconds_since;
+
+int run_mpi_map(const cli::MapArgs& args, int shard_depth, MPI_Comm comm) {
+  const auto start = std::chrono::steady_clock::now();
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  MapConfig config;
+  Backend backend = Backend::automatic;
+  std::optional<RankMapper> mapper;
+  std::optional<RankCheckpoints> checkpoints;
+  all_or_none(comm, [&] {
+    if (!args.mls.path.empty()) throw std::invalid_argument("--mls: not distributed; use octoray map for MLS maps");
+    config = cli::check_before_mapping(args);
+    const Backend requested = *parse_backend(args.backend);  // CLI11 checked the name
+    backend = resolve_backend(requested);
+    mapper.emplace(config, backend, args.threads, args.device_index, shard_depth, comm);
+    if (args.checkpoint_every > 0 || args.resume)
+      checkpoints.emplace(args.output, cli::map_parameters(args, config), shard_depth, comm);
+    if (rank == 0 && requested == Backend::automatic) std::cout << explain_backend(requested) << "\n";
+  });
+  std::uint64_t scans_done = 0;
+  if (args.resume) {
+    RankCheckpoints::Resumed resumed = checkpoints->resume(config.resolution_m, to_log_odds(config));
+    scans_done = resumed.scans_done;
+    mapper->resume(std::move(resumed.tree), std::move(resumed.shards), scans_done);
+    if (rank == 0) std::cout << "resuming after " << scans_done << " scans\n";
+  }
+
+  ScanDealer dealer(args, rank, ranks, scans_done);
+  mapper->map(dealer, [&](std::uint64_t done) {
+    // A checkpoint at the end of each round that reaches a multiple of --checkpoint-every.
+    if (args.checkpoint_every > 0 && done / args.checkpoint_every > scans_done / args.checkpoint_every)
+      checkpoints->write(mapper->tree(), mapper->shards(), done);
+    scans_done = done;
+  });
+
+  const auto write_start = std::chrono::steady_clock::now();
+  const uint64_t node_count = write_distributed_tree(mapper->tree(), shard_depth, comm, args.output);
+  RankReport report{mapper->stats(), mapper->times(), mapper->traffic(), dealer.read_s(), seconds_since(write_start),
+                    seconds_since(start), mapper->tree().memory_bytes(), cli::peak_memory_bytes()};
+  const RunDescription run{args.output, config.resolution_m, std::string(to_string(backend)), shard_depth, node_count};
+  print_rank_summary(std::cout, run, report, comm);
+  if (checkpoints) checkpoints->remove();
+  return cli::kExitOk;
+}
+
+int run(int argc, char** argv, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  CLI::App app{"octoray-mpi: `octoray map` on MPI ranks, the same .ot/.bt (run under mpirun or srun)"};
+  cli::MapArgs args;
+  int shard_depth = 8;
+  cli::add_map_options(app, args);
+  app.add_option("--shard-depth", shard_depth,
+                 "Depth of the shards the map is split into (a shard has 2^(16-D) voxels a side); any depth gives "
+                 "the same file")
+      ->check(CLI::Range(1, kTreeDepth - 1))
+      ->capture_default_str();
+  app.add_option("--checkpoint-every", args.checkpoint_every,
+                 "Each rank writes its part of the map (OUTPUT.rank-R.even/.odd.checkpoint) at the end of the round "
+                 "that reaches every N scans")
+      ->check(cli::at_least(1));
+  app.add_flag("--resume", args.resume,
+               "Continue a killed job from the last checkpoint every rank holds (same arguments, same rank count)");
+  app.footer("--mls of `octoray map` is not distributed (docs/distributed.md).");
+  cli::add_help_footers(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    // Every rank parses the same arguments; one prints.
+    if (error.get_exit_code() == 0) return rank == 0 ? app.exit(error) : cli::kExitOk;
+    if (rank == 0) std::cerr << "octoray: " << error.what() << " (see octoray-mpi --help)" << std::endl;
+    return cli::kExitBadInput;
+  }
+  try {
+    return run_mpi_map(args, shard_depth, comm);
+  } catch (const RankFailure& failure) {
+    if (rank == 0) {
+      std::cout.flush();
+      std::cerr << "octoray: " << failure.what() << std::endl;
+    }
+    return cli::kExitBadInput;
+  } catch (const std::exception& error) {
+    // Only this rank knows: the others may wait in a collective call for it.
+    std::cout.flush();
+    std::cerr << "octoray: rank " << rank << ": " << error.what() << std::endl;
+    MPI_Abort(comm, cli::kExitBadInput);
+    return cli::kExitBadInput;
+  }
+}
+
+}  // namespace
+
+}  // namespace octoray::mpi
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  const int exit_code = octoray::mpi::run(argc, argv, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return exit_code;
+}
