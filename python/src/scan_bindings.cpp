@@ -53,8 +53,9 @@ ScanIterator open_scans(const std::filesystem::path& path, const py::object& ori
 
 void bind_scans(py::module_& module) {
   py::class_<ScanIterator>(module, "ScanIterator", "Scans of a file, read one at a time; see open_scans.")
-      .def("__iter__", [](ScanIterator& self) -> ScanIterator& { return self; })
-      .def("__next__", &ScanIterator::next)
+      .def("__iter__", [](ScanIterator& self) -> ScanIterator& { return self; }, "The iterator itself.")
+      .def("__next__", &ScanIterator::next,
+           "The next scan as (origin, points): a (3,) and an (N, 3) float32 array; StopIteration after the last.")
       .def_property_readonly("size_hint", &ScanIterator::size_hint,
                              "Scans in the file, when known without reading them all; else None.");
 

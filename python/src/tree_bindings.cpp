@@ -4,6 +4,7 @@
 #include "leaf_columns.hpp"
 
 #include <octoray/io.hpp>
+#include <octoray/ray_cast.hpp>
 #include <pybind11/stl/filesystem.h>
 
 #include <cmath>
@@ -49,12 +50,54 @@ py::array_t<double> probability(const TreeHandle& tree, const py::handle& points
   tree.read([&](const Octree& octree) {
     for (std::size_t i = 0; i < queries.size(); ++i) {
       const auto hit = octree.search(queries[i]);
-      // octomap::probability, in double as OcTreeNode::getOccupancy.
-      out[i] = hit ? 1.0 - (1.0 / (1.0 + std::exp(static_cast<double>(hit->log_odds))))
-                   : std::numeric_limits<double>::quiet_NaN();
+      out[i] = hit ? octoray::probability(hit->log_odds) : std::numeric_limits<double>::quiet_NaN();
     }
   });
   return result;
+}
+
+// Rays as the C++ API takes them; NaN or Inf would make castRay's walk meaningless (its
+// key check refuses NaN only), so they are refused here, naming the row.
+std::vector<Ray> to_rays(const py::handle& origins, const py::handle& directions) {
+  const std::vector<Eigen::Vector3f> from = to_points_f(origins, "origins");
+  const std::vector<Eigen::Vector3f> toward = to_points_f(directions, "directions");
+  if (from.size() != toward.size())
+    throw py::value_error("origins and directions: expected the same number of rows, got " + std::to_string(from.size()) +
+                          " and " + std::to_string(toward.size()));
+  std::vector<Ray> rays(from.size());
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (!from[i].allFinite()) throw py::value_error("origins: row " + std::to_string(i) + " is not finite");
+    if (!toward[i].allFinite()) throw py::value_error("directions: row " + std::to_string(i) + " is not finite");
+    rays[i] = Ray{from[i], toward[i]};
+  }
+  return rays;
+}
+
+py::tuple cast_rays(const TreeHandle& tree, const py::handle& origins, const py::handle& directions, double max_range,
+                    bool ignore_unknown, int threads) {
+  if (std::isnan(max_range)) throw py::value_error("max_range: must be a number (negative: unlimited)");
+  if (threads < 0) throw py::value_error("threads: expected 0 (all cores) or more, got " + std::to_string(threads));
+  const std::vector<Ray> rays = to_rays(origins, directions);
+  const auto n = static_cast<py::ssize_t>(rays.size());
+  auto hit = py::array_t<bool>(n);
+  auto end_points = py::array_t<float>({n, py::ssize_t{3}});
+  auto has_end = py::array_t<bool>(n);
+  bool* hit_out = hit.mutable_data();
+  float* end_out = end_points.mutable_data();
+  bool* has_end_out = has_end.mutable_data();
+  {
+    py::gil_scoped_release release;
+    std::vector<RayHit> hits;
+    RayCaster caster(threads);
+    tree.read([&](const Octree& octree) { caster.cast(octree, rays, ignore_unknown, max_range, hits); });
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      hit_out[i] = hits[i].hit;
+      has_end_out[i] = hits[i].has_end;
+      for (int axis = 0; axis < 3; ++axis)
+        end_out[3 * i + axis] = hits[i].has_end ? hits[i].end_m[axis] : std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+  return py::make_tuple(hit, end_points, has_end);
 }
 
 std::optional<Eigen::Vector3d> optional_corner(const py::object& corner, const char* what) {
@@ -107,6 +150,21 @@ and a bool array, True where the point lies in a known node. depth: deepest leve
 looked at (0 or 16: the finest).)")
       .def("probability", &probability, py::arg("points"),
            "Occupancy probability at each point (OcTreeNode::getOccupancy), a float64 array; NaN where unknown.")
+      .def("cast_rays", &cast_rays, py::arg("origins"), py::arg("directions"), py::arg("max_range") = -1.0,
+           py::arg("ignore_unknown") = false, py::arg("threads") = 0,
+           R"(Casts each ray as OcTree::castRay(origin, direction, end, ignore_unknown, max_range).
+
+origins, directions: (N, 3) float32 arrays (float64 is converted to float, as OctoMap's
+point3d holds it); a direction need not be unit length. A ray walks from its origin's voxel
+to the first occupied voxel; it stops without a hit at an unknown voxel (unless
+ignore_unknown), beyond max_range metres (negative: unlimited) or at the edge of the key
+range. Returns (hit, end_points, has_end): hit (N,) bool, castRay's return value;
+end_points (N, 3) float32, castRay's `end` (the centre of the voxel where the walk stopped;
+NaN where castRay sets no end); has_end (N,) bool, False where castRay sets no end: the
+origin is outside the key range, or the direction is zero and the origin's voxel is free
+(or unknown, with ignore_unknown). Runs on `threads` threads (0: all cores) without the
+GIL. Raises TypeError for another dtype, ValueError for another shape, rows of different
+counts or a NaN or Inf coordinate.)")
       .def("leaves", &leaves, py::arg("bbx_min") = py::none(), py::arg("bbx_max") = py::none(),
            py::arg("depth") = 16,
            R"(The leaves in pre-order, as OcTree::begin_leafs_bbx(bbx_min, bbx_max, depth).

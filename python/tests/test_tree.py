@@ -36,6 +36,62 @@ def test_search_agrees_with_the_cpp_api(ouster_mapper, tree_file, tmp_path):
     assert 0 < known.sum() < len(points)
 
 
+def cast_rays_input(tree, scans, count, seed=3):
+    """Rays from near the scan origins and from anywhere in the map, plus rays castRay sets no end for."""
+    rng = np.random.default_rng(seed)
+    scan_origins = np.array([origin for origin, _ in scans])
+    origins = np.concatenate([scan_origins[rng.integers(len(scan_origins), size=count // 2)]
+                              + rng.uniform(-1, 1, size=(count // 2, 3)),
+                              query_points(tree, count - count // 2, seed)])
+    directions = rng.uniform(-1, 1, size=(count, 3))
+    origins[:5] = (1e5, 0, 0)  # outside the key range
+    directions[5:10] = 0.0
+    return origins.astype(np.float32), directions.astype(np.float32)
+
+
+@pytest.mark.parametrize("ignore_unknown, max_range", [(False, -1.0), (False, 12.0), (True, 8.0)])
+def test_cast_rays_agrees_with_the_cpp_api(ouster_mapper, ouster_scans, tree_file, tmp_path, ignore_unknown, max_range):
+    origins, directions = cast_rays_input(ouster_mapper.tree, ouster_scans, 4000)
+    rays_path, out_path = tmp_path / "rays.f64", tmp_path / "cast.bin"
+    np.concatenate([origins, directions], axis=1).astype("<f8").tofile(rays_path)
+    subprocess.run([tool("OCTORAY_TREE_ORACLE"), "cast", tree_file, rays_path, str(int(ignore_unknown)),
+                    str(max_range), out_path], check=True)
+    expected = np.fromfile(out_path, dtype=[("hit", "u1"), ("has_end", "u1"), ("end", "<f4", 3)])
+    hit, end_points, has_end = ouster_mapper.tree.cast_rays(origins, directions, max_range=max_range,
+                                                            ignore_unknown=ignore_unknown)
+    assert hit.dtype == np.bool_ and has_end.dtype == np.bool_ and end_points.dtype == np.float32
+    np.testing.assert_array_equal(hit, expected["hit"].astype(bool))
+    np.testing.assert_array_equal(has_end, expected["has_end"].astype(bool))
+    np.testing.assert_array_equal(end_points, expected["end"])  # NaN where no end on both sides
+    assert 0 < hit.sum() < len(hit) and not has_end[:5].any() and has_end[5:].any()
+    # float64 rays are the same rays once rounded to float.
+    again = ouster_mapper.tree.cast_rays(origins.astype(np.float64), directions.astype(np.float64),
+                                         max_range=max_range, ignore_unknown=ignore_unknown, threads=1)
+    for got, want in zip(again, (hit, end_points, has_end)):
+        np.testing.assert_array_equal(got, want)
+
+
+def test_cast_rays_refuses_bad_rays(ouster_mapper):
+    tree = ouster_mapper.tree
+    rays = np.zeros((4, 3), np.float32)
+    with pytest.raises(ValueError, match="directions: expected shape"):
+        tree.cast_rays(rays, np.zeros((4, 2), np.float32))
+    with pytest.raises(TypeError, match="origins: dtype"):
+        tree.cast_rays(rays.astype(np.int32), rays)
+    with pytest.raises(ValueError, match="same number of rows"):
+        tree.cast_rays(rays, rays[:3])
+    bad = rays.copy()
+    bad[2, 1] = np.nan
+    with pytest.raises(ValueError, match="origins: row 2"):
+        tree.cast_rays(bad, rays)
+    with pytest.raises(ValueError, match="directions: row 2"):
+        tree.cast_rays(rays, bad)
+    with pytest.raises(ValueError, match="max_range"):
+        tree.cast_rays(rays, rays, max_range=float("nan"))
+    hit, end_points, has_end = tree.cast_rays(np.zeros((0, 3), np.float32), np.zeros((0, 3), np.float32))
+    assert hit.shape == (0,) and end_points.shape == (0, 3) and has_end.shape == (0,)
+
+
 def test_probability_is_octomaps_of_the_log_odds(ouster_mapper):
     points = query_points(ouster_mapper.tree, 5000)
     log_odds, known = ouster_mapper.tree.search(points)
