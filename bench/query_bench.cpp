@@ -4,8 +4,11 @@
 // parallel cast_rays. Rays: from each scan's origin toward its points, and in random
 // directions from near the origins, max range 30 m, shuffled so that any prefix is a
 // fair sample. Counter `s_per_ray`: wall time per ray (compare these, not iterations).
+// `--write_rays=DIR` writes the map (DIR/map.ot) and the rays (DIR/rays.f32: origin xyz,
+// direction xyz, float32 a ray) for bench/python_bench.py, instead of benchmarking.
 #include "bench_data.hpp"
 
+#include <octoray/io.hpp>
 #include <octoray/mapper.hpp>
 #include <octoray/octree.hpp>
 
@@ -14,8 +17,11 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <random>
+#include <string_view>
 
 namespace octoray::bench {
 namespace {
@@ -57,11 +63,12 @@ void set_counters(benchmark::State& state, std::size_t count, std::size_t hits) 
   state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(count);
 }
 
-/// The benchmark compares equal answers only: octoray's hits must be OctoMap's.
+/// The benchmark compares equal answers only: octoray's hits must be OctoMap's. They come
+/// from the whole batch, as BM_OctorayCastRays casts it (on a ClassGrid).
 void check_same_answers(std::size_t count) {
   static bool checked = false;
   if (checked) return;
-  const auto hits = ouster_map_10cm().cast_rays(std::span(rays()).first(count), false, kMaxRange);
+  const auto hits = ouster_map_10cm().cast_rays(rays(), false, kMaxRange);
   for (std::size_t i = 0; i < count; ++i) {
     const Ray& ray = rays()[i];
     octomap::point3d end;
@@ -117,7 +124,33 @@ BENCHMARK(BM_OctoMapCastRay)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRea
 BENCHMARK(BM_OctorayCastRay)->Arg(100000)->Arg(kRays)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OctorayCastRays)->Args({kRays, 1})->Args({kRays, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
+/// The map and rays the benchmarks use, for another process to cast the same rays.
+int write_rays(const std::filesystem::path& directory) {
+  std::filesystem::create_directories(directory);
+  write_tree(ouster_map_10cm(), directory / "map.ot");
+  std::ofstream out(directory / "rays.f32", std::ios::binary);
+  for (const Ray& ray : rays()) {
+    out.write(reinterpret_cast<const char*>(ray.origin_m.data()), 3 * sizeof(float));
+    out.write(reinterpret_cast<const char*>(ray.direction.data()), 3 * sizeof(float));
+  }
+  if (!out.flush()) {
+    std::cerr << "octoray: cannot write " << (directory / "rays.f32") << "\n";
+    return 2;
+  }
+  return 0;
+}
+
 }  // namespace
 }  // namespace octoray::bench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  constexpr std::string_view kWriteRays = "--write_rays=";
+  for (int i = 1; i < argc; ++i)
+    if (std::string_view(argv[i]).starts_with(kWriteRays))
+      return octoray::bench::write_rays(std::string_view(argv[i]).substr(kWriteRays.size()));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -110,6 +110,7 @@ if(OCTORAY_WITH_VULKAN)
 endif()
 octoray_add_test(leaf_range_test leaf_range_test.cpp)
 octoray_add_test(concurrent_queries_test concurrent_queries_test.cpp)
+octoray_add_test(class_grid_test class_grid_test.cpp)
 
 # The accelerated insert into OctoMap's own trees; every point of the scans at 30 m is `long`.
 add_executable(octomap_backend_test octomap_backend_test.cpp)

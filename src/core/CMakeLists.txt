@@ -1,5 +1,6 @@
 target_sources(octoray PRIVATE
   backend.cpp
+  class_grid.cpp
   config.cpp
   key_collector.cpp
   leaf_range.cpp

@@ -4,6 +4,7 @@
 // voxel, and at the deep levels each lookup waits on memory.
 #pragma once
 
+#include "core/class_grid.hpp"
 #include "core/octree_storage.hpp"
 #include "core/ray_keys.hpp"
 
@@ -11,6 +12,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace octoray::detail {
 
@@ -90,27 +92,55 @@ class CastWalk {
   /// The castRay of one ray up to its first step; false when that already answers
   /// (result()). `search` looks up the origin (it may keep a previous walk's path).
   bool start(double resolution_m, float occupied_log_odds, const Eigen::Vector3f& origin_m,
-             const Eigen::Vector3f& direction_in, bool ignore_unknown, double max_range_m, PathSearch& search) {
+             const Eigen::Vector3f& direction, bool ignore_unknown, double max_range_m, PathSearch& search) {
+    const auto origin_key = begin(resolution_m, occupied_log_odds, origin_m, ignore_unknown);
+    if (!origin_key) return false;
+    search.begin(*origin_key);
+    PathSearch::Found found;
+    while ((found = search.descend()) == PathSearch::Found::pending) {
+    }
+    return visit(found, search.log_odds()) && aim(direction, max_range_m);
+  }
+
+  /// Steps to the next voxel and begins its lookup; false when the walk ends there first.
+  bool step(PathSearch& search) {
+    if (!advance()) return false;
+    search.begin(key());
+    return true;
+  }
+
+  /// The current voxel's lookup ended: false when that answers the cast.
+  bool visit(PathSearch::Found found, float log_odds) {
+    if (found == PathSearch::Found::unknown) return visit(VoxelClass::unknown);
+    return visit(log_odds >= occupied_ ? VoxelClass::occupied : VoxelClass::free);
+  }
+
+  /// The ray's origin voxel, whose class visit() takes next; nothing when the origin is
+  /// outside the key range (castRay sets no end).
+  std::optional<Key> begin(double resolution_m, float occupied_log_odds, const Eigen::Vector3f& origin_m,
+                           bool ignore_unknown) {
     result_ = RayHit{};
     resolution_m_ = resolution_m;
     occupied_ = occupied_log_odds;
     ignore_unknown_ = ignore_unknown;
     origin_ = origin_m;
     const auto origin_key = point_to_key(origin_m, 1.0 / resolution_m);
-    if (!origin_key) return false;
+    if (!origin_key) return std::nullopt;
     current_[0] = origin_key->x;
     current_[1] = origin_key->y;
     current_[2] = origin_key->z;
-    search.begin(*origin_key);
-    PathSearch::Found found;
-    while ((found = search.descend()) == PathSearch::Found::pending) {
-    }
-    if (found == PathSearch::Found::leaf) {
-      if (search.log_odds() >= occupied_) return finish(true);
-    } else if (!ignore_unknown) {
-      return finish(false);
-    }
+    return origin_key;
+  }
 
+  /// The current voxel's class: false when that answers the cast.
+  bool visit(VoxelClass voxel) {
+    if (voxel == VoxelClass::occupied) return finish(true);
+    return voxel == VoxelClass::free || ignore_unknown_ ? true : finish(false);
+  }
+
+  /// castRay's DDA set up from the origin voxel; false for a zero direction (castRay
+  /// sets no end).
+  bool aim(const Eigen::Vector3f& direction_in, double max_range_m) {
     Eigen::Vector3f direction = direction_in;  // Vector3::normalized()
     const double length = octomap_norm(direction_in);
     if (length > 0)
@@ -118,52 +148,58 @@ class CastWalk {
     for (int i = 0; i < 3; ++i) {
       step_[i] = direction[i] > 0.0f ? 1 : (direction[i] < 0.0f ? -1 : 0);
       if (step_[i] != 0) {
-        const double voxel_border = key_to_coord(current_[i], resolution_m) + double(step_[i] * resolution_m * 0.5);
-        t_max_[i] = (voxel_border - origin_m[i]) / direction[i];
-        t_delta_[i] = resolution_m / std::fabs(direction[i]);
+        const double voxel_border = key_to_coord(current_[i], resolution_m_) + double(step_[i] * resolution_m_ * 0.5);
+        t_max_[i] = (voxel_border - origin_[i]) / direction[i];
+        t_delta_[i] = resolution_m_ / std::fabs(direction[i]);
       } else {
         t_max_[i] = std::numeric_limits<double>::max();
         t_delta_[i] = std::numeric_limits<double>::max();
       }
-      centre_[i] = static_cast<float>(key_to_coord(current_[i], resolution_m));
+      last_key_[i] = step_[i] > 0 ? 2 * kTreeMaxVal - 1 : (step_[i] < 0 ? 0 : -1);
     }
     if (step_[0] == 0 && step_[1] == 0 && step_[2] == 0) return false;  // castRay sets no end
-    max_range_set_ = max_range_m > 0.0;
     max_range_sq_ = max_range_m * max_range_m;
+    surely_in_range_t_ = std::numeric_limits<double>::max();
+    if (max_range_m > 0.0) {
+      // A voxel entered at t has its centre within t * |direction| + half its diagonal of
+      // the origin, and castRay's float distance errs by far less than the margin (about
+      // 1e-7 of the coordinates), so up to this t its range check always passes.
+      const double coordinates_m = origin_.cwiseAbs().maxCoeff() + max_range_m;
+      const double margin_m = 0.05 * resolution_m_ + 1e-5 * coordinates_m;
+      surely_in_range_t_ = (max_range_m - 0.8661 * resolution_m_ - margin_m) / (1.0 + 1e-5);
+    }
     return true;
   }
 
-  /// Steps to the next voxel and begins its lookup; false when the walk ends there first.
-  bool step(PathSearch& search) {
+  /// Steps to the next voxel (key(), one apart along last_axis()); false when the walk
+  /// ends there first.
+  bool advance() {
     int dim;
     if (t_max_[0] < t_max_[1]) {
       dim = t_max_[0] < t_max_[2] ? 0 : 2;
     } else {
       dim = t_max_[1] < t_max_[2] ? 1 : 2;
     }
-    if ((step_[dim] < 0 && current_[dim] == 0) || (step_[dim] > 0 && current_[dim] == 2 * kTreeMaxVal - 1))
-      return finish(false);  // the edge of the key range
+    if (current_[dim] == last_key_[dim]) return finish(false);  // the edge of the key range
     current_[dim] = static_cast<uint16_t>(current_[dim] + step_[dim]);
+    last_axis_ = dim;
+    const double entered_t = t_max_[dim];
     t_max_[dim] += t_delta_[dim];
-    centre_[dim] = static_cast<float>(key_to_coord(current_[dim], resolution_m_));
-    if (max_range_set_) {
-      // float differences and squares summed in double, as castRay on point3d.
+    if (entered_t > surely_in_range_t_) {
+      // castRay's test: float differences and squares of `end` (the voxel's float
+      // centre) and the origin, summed in double.
       double distance_sq = 0.0;
       for (int j = 0; j < 3; ++j) {
-        const float d = centre_[j] - origin_[j];
+        const float d = static_cast<float>(key_to_coord(current_[j], resolution_m_)) - origin_[j];
         distance_sq += d * d;
       }
       if (distance_sq > max_range_sq_) return finish(false);
     }
-    search.begin(Key{current_[0], current_[1], current_[2]});
     return true;
   }
 
-  /// The current voxel's lookup ended: false when that answers the cast.
-  bool visit(PathSearch::Found found, float log_odds) {
-    if (found == PathSearch::Found::leaf) return log_odds >= occupied_ ? finish(true) : true;
-    return ignore_unknown_ ? true : finish(false);
-  }
+  int last_axis() const { return last_axis_; }
+  Key key() const { return Key{current_[0], current_[1], current_[2]}; }
 
   const RayHit& result() const { return result_; }
 
@@ -180,14 +216,15 @@ class CastWalk {
   double resolution_m_ = 0.1;
   float occupied_ = 0.0f;
   bool ignore_unknown_ = false;
-  bool max_range_set_ = false;
   double max_range_sq_ = 0.0;
+  double surely_in_range_t_ = 0.0;  ///< entry t up to which a voxel is within max range
   Eigen::Vector3f origin_ = Eigen::Vector3f::Zero();
   uint16_t current_[3] = {0, 0, 0};
   int step_[3] = {0, 0, 0};
   double t_max_[3] = {0, 0, 0};
   double t_delta_[3] = {0, 0, 0};
-  float centre_[3] = {0, 0, 0};  ///< castRay's `end`: the float centre of current_
+  int last_key_[3] = {0, 0, 0};  ///< the key range's edge in step_'s direction (-1: none)
+  int last_axis_ = 0;
 };
 
 }  // namespace octoray::detail

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // OcTree::castRay step for step (its own DDA, which differs from computeRayKeys in the
 // half-voxel offset), with each voxel looked up from the deepest node it shares with the
-// previous voxel instead of from the root; and batches of rays in parallel.
+// previous voxel instead of from the root; and batches of rays in parallel, which a large
+// batch casts on a ClassGrid built for it.
 #include "core/cast_walk.hpp"
 
 #include <tbb/blocked_range.h>
@@ -14,8 +15,9 @@ namespace octoray {
 
 namespace {
 
-using detail::PathSearch;
 using detail::CastWalk;
+using detail::ClassGrid;
+using detail::PathSearch;
 
 /// Runs a started walk to its end, one lookup at a time.
 void finish_walk(CastWalk& walk, PathSearch& search) {
@@ -76,6 +78,46 @@ void cast_interleaved(const Octree& tree, std::span<const Ray> rays, std::size_t
   }
 }
 
+/// Casts rays [begin, end) with their voxels' classes from `grid`. A step stays in its
+/// brick 7 times in 8 along an axis, so the brick is looked up only when it changes.
+void cast_on_grid(const ClassGrid& grid, double resolution_m, float occupied_log_odds, std::span<const Ray> rays,
+                  std::size_t begin, std::size_t end, bool ignore_unknown, double max_range_m, std::vector<RayHit>& hits) {
+  CastWalk walk;
+  for (std::size_t i = begin; i < end; ++i) {
+    const auto origin = walk.begin(resolution_m, occupied_log_odds, rays[i].origin_m, ignore_unknown);
+    if (origin) {
+      ClassGrid::Brick brick = grid.brick(origin->x, origin->y, origin->z);
+      uint16_t brick_of[3] = {static_cast<uint16_t>(origin->x >> ClassGrid::kBrickShift),
+                              static_cast<uint16_t>(origin->y >> ClassGrid::kBrickShift),
+                              static_cast<uint16_t>(origin->z >> ClassGrid::kBrickShift)};
+      if (walk.visit(brick.at(origin->x, origin->y, origin->z)) && walk.aim(rays[i].direction, max_range_m)) {
+        while (walk.advance()) {
+          const Key key = walk.key();
+          const int axis = walk.last_axis();
+          const auto moved_to = static_cast<uint16_t>(key[axis] >> ClassGrid::kBrickShift);
+          if (moved_to != brick_of[axis]) {
+            brick_of[axis] = moved_to;
+            brick = grid.brick(key.x, key.y, key.z);
+          }
+          if (!walk.visit(brick.at(key.x, key.y, key.z))) break;
+        }
+      }
+    }
+    hits[i] = walk.result();
+  }
+}
+
+/// The grid for a batch of `ray_count` rays, when building it is cheaper than the tree
+/// lookups it saves: it costs about as much as a walk over the tree's nodes, and
+/// a cast ray looks up tens to hundreds of voxels. A tree whose nodes are spread far
+/// apart would need a grid much larger than itself and gets none.
+std::optional<ClassGrid> grid_for_batch(const Octree& tree, std::size_t ray_count) {
+  constexpr std::size_t kNodesPerRay = 16;
+  const std::size_t nodes = tree.node_count();
+  if (ray_count * kNodesPerRay < nodes) return std::nullopt;
+  return ClassGrid::build(detail::OctreeAccess::storage(tree), tree.params().occupied, 2 * nodes + 4096);
+}
+
 }  // namespace
 
 RayHit Octree::cast_ray(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& direction, bool ignore_unknown,
@@ -104,8 +146,14 @@ void RayCaster::cast(const Octree& tree, std::span<const Ray> rays, bool ignore_
                      std::vector<RayHit>& hits) {
   hits.resize(rays.size());
   impl_->arena.execute([&] {
+    const std::optional<ClassGrid> grid = grid_for_batch(tree, rays.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
-      cast_interleaved(tree, rays, r.begin(), r.end(), ignore_unknown, max_range_m, hits);
+      if (grid) {
+        cast_on_grid(*grid, tree.resolution_m(), tree.params().occupied, rays, r.begin(), r.end(), ignore_unknown,
+                     max_range_m, hits);
+      } else {
+        cast_interleaved(tree, rays, r.begin(), r.end(), ignore_unknown, max_range_m, hits);
+      }
     });
   });
 }

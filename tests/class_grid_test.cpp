@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The ClassGrid a large ray batch is cast on: each voxel's class is what the tree's
+// search answers, and the batch's casts equal liboctomap's castRay.
+#include "core/class_grid.hpp"
+#include "support/query_scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace octoray {
+namespace {
+
+using detail::ClassGrid;
+using detail::VoxelClass;
+
+VoxelClass search_class(const Octree& tree, const Key& key) {
+  const auto node = tree.search(key);
+  if (!node) return VoxelClass::unknown;
+  return node->log_odds >= tree.params().occupied ? VoxelClass::occupied : VoxelClass::free;
+}
+
+std::optional<ClassGrid> grid_of(const Octree& tree) {
+  return ClassGrid::build(detail::OctreeAccess::storage(tree), tree.params().occupied, std::size_t{1} << 26);
+}
+
+TEST(ClassGrid, EachVoxelIsWhatSearchFinds) {
+  const Octree& tree = test::ouster_tree();
+  const auto grid = grid_of(tree);
+  ASSERT_TRUE(grid.has_value());
+  // Every leaf's corners and centre, and random keys in and around the map (unknown
+  // space, the grid's edge and beyond).
+  std::vector<Key> keys;
+  for (const LeafView& leaf : tree.leaves()) {
+    const int half = leaf.depth == kTreeDepth ? 0 : 1 << (kTreeDepth - leaf.depth - 1);
+    for (const int dx : {-half, 0, half - 1})
+      for (const int dz : {-half, half - 1})
+        keys.push_back(Key{static_cast<uint16_t>(leaf.key.x + dx), leaf.key.y, static_cast<uint16_t>(leaf.key.z + dz)});
+  }
+  const auto bounds = tree.metric_bounds();
+  ASSERT_TRUE(bounds.has_value());
+  const Key low = *tree.coord_to_key(bounds->min_m), high = *tree.coord_to_key(bounds->max_m);
+  std::mt19937 rng(5);
+  for (int i = 0; i < 200000; ++i) {
+    uint16_t key[3];
+    for (int axis = 0; axis < 3; ++axis) {
+      std::uniform_int_distribution<int> pick(low[axis] - 40, high[axis] + 40);
+      key[axis] = static_cast<uint16_t>(pick(rng));
+    }
+    keys.push_back(Key{key[0], key[1], key[2]});
+  }
+  std::size_t counts[3] = {0, 0, 0};
+  for (const Key& key : keys) {
+    const VoxelClass expected = search_class(tree, key);
+    ASSERT_EQ(grid->at(key.x, key.y, key.z), expected) << key.x << "," << key.y << "," << key.z;
+    ++counts[static_cast<int>(expected)];
+  }
+  EXPECT_GT(counts[0], 1000u);  // each class seen often
+  EXPECT_GT(counts[1], 1000u);
+  EXPECT_GT(counts[2], 1000u);
+  EXPECT_EQ(grid->at(0, 0, 0), VoxelClass::unknown);
+  EXPECT_EQ(grid->at(65535, 65535, 65535), VoxelClass::unknown);
+}
+
+TEST(ClassGrid, EmptyTreeAndVoxelsFarApart) {
+  Octree tree(0.1, to_log_odds(MapConfig{}));
+  const auto empty = grid_of(tree);
+  ASSERT_TRUE(empty.has_value());
+  EXPECT_EQ(empty->at(32768, 32768, 32768), VoxelClass::unknown);
+  // Two voxels at opposite ends of the key range span a grid of 8192^3 bricks: refused.
+  tree.update_node(Key{0, 0, 0}, true);
+  tree.update_node(Key{65535, 65535, 65535}, true);
+  EXPECT_FALSE(grid_of(tree).has_value());
+}
+
+TEST(ClassGrid, LargeBatchCastsAsOctoMap) {
+  // More rays than the tree has nodes: RayCaster casts them on a grid.
+  const Octree& tree = test::ouster_tree();
+  const std::vector<Ray> distinct = test::hostile_rays(0.2, 30000);
+  std::vector<Ray> rays;
+  while (rays.size() < tree.node_count()) rays.insert(rays.end(), distinct.begin(), distinct.end());
+  for (const bool ignore_unknown : {false, true}) {
+    const double max_range_m = ignore_unknown ? 12.0 : 30.0;
+    RayCaster caster(2);
+    std::vector<RayHit> hits;
+    caster.cast(tree, rays, ignore_unknown, max_range_m, hits);
+    ASSERT_EQ(hits.size(), rays.size());
+    for (std::size_t i = 0; i < distinct.size(); ++i)
+      ASSERT_TRUE(test::same_hit(hits[i], test::octomap_cast(test::ouster_octomap(), rays[i], ignore_unknown, max_range_m)))
+          << i;
+    for (std::size_t i = distinct.size(); i < rays.size(); ++i)  // the rest repeat them
+      ASSERT_TRUE(test::same_hit(hits[i], hits[i % distinct.size()])) << i;
+  }
+}
+
+}  // namespace
+}  // namespace octoray
