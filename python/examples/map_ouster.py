@@ -41,6 +41,13 @@ log_odds, known = tree.search(line)
 occupied = known & (log_odds >= tree.occupancy_threshold)
 print(f"line: {known.sum()} of {len(xs)} points known, {occupied.sum()} occupied")
 
+# A horizontal fan of 360 rays from the last scan's origin, cast as OcTree::castRay.
+angles = np.linspace(0, 2 * np.pi, 360, endpoint=False)
+directions = np.column_stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)]).astype(np.float32)
+hit, end_points, has_end = tree.cast_rays(np.tile(origin, (len(angles), 1)), directions, max_range=30.0)
+ranges = np.linalg.norm(end_points[hit] - origin, axis=1)
+print(f"rays: {hit.sum()} of {len(hit)} hit, median range {np.median(ranges):.1f} m")
+
 # Occupied leaves within 5 m of the sensor.
 leaves = tree.leaves(bbx_min=(-5, -5, -2), bbx_max=(5, 5, 3))
 print(f"{(leaves['log_odds'] >= tree.occupancy_threshold).sum()} occupied leaves within the 10 m box")
