@@ -5,6 +5,8 @@
 #include <array>
 #include <limits>
 
+#include <tbb/parallel_for.h>
+
 namespace octoray::detail {
 
 /// Two walks over the tree: the brick box of its nodes, then the classes of its leaves.
@@ -47,9 +49,11 @@ struct ClassGrid::Builder {
                        (bx - grid.min_[0])];
   }
 
-  /// Writes the classes of the subtree at `ref`; `brick` is the mixed brick of its
-  /// depth-13 ancestor (when depth > 13). Voxels of no node keep `unknown` (0).
-  void fill(NodeRef ref, int depth, const Corner& corner, uint32_t brick) {
+  /// Writes the classes of the subtree at `ref`, its mixed bricks into `mixed` (their
+  /// table entries kFirstMixed + (part << kPartShift) + index in `mixed`); `brick` is the
+  /// mixed brick of its depth-13 ancestor (when depth > 13). Voxels of no node keep
+  /// `unknown` (0).
+  void fill(NodeRef ref, int depth, const Corner& corner, std::vector<uint64_t>& mixed, uint32_t part, uint32_t brick) {
     const bool leaf = !storage.has_children(ref);
     if (leaf && depth <= kBrickDepth) {
       const uint32_t bricks = 1u << (kBrickDepth - depth);
@@ -63,7 +67,7 @@ struct ClassGrid::Builder {
     if (leaf) {
       const uint32_t edge = 1u << (kTreeDepth - depth);
       const auto value = static_cast<uint64_t>(class_of(ref));
-      uint64_t* words = grid.mixed_.data() + static_cast<std::size_t>(brick) * kWordsPerBrick;
+      uint64_t* words = mixed.data() + static_cast<std::size_t>(brick) * kWordsPerBrick;
       for (uint32_t z = corner[2]; z < corner[2] + edge; ++z)
         for (uint32_t y = corner[1]; y < corner[1] + edge; ++y)
           for (uint32_t x = corner[0]; x < corner[0] + edge; ++x) {
@@ -73,13 +77,43 @@ struct ClassGrid::Builder {
       return;
     }
     if (depth == kBrickDepth) {
-      brick = static_cast<uint32_t>(grid.mixed_.size() / kWordsPerBrick);
-      grid.mixed_.resize(grid.mixed_.size() + kWordsPerBrick, 0);
-      entry(corner[0] >> kBrickShift, corner[1] >> kBrickShift, corner[2] >> kBrickShift) = kFirstMixed + brick;
+      brick = static_cast<uint32_t>(mixed.size() / kWordsPerBrick);
+      mixed.resize(mixed.size() + kWordsPerBrick, 0);
+      entry(corner[0] >> kBrickShift, corner[1] >> kBrickShift, corner[2] >> kBrickShift) =
+          kFirstMixed + (part << kPartShift) + brick;
     }
     const uint8_t mask = storage.child_mask(ref);
     for (int child = 0; child < 8; ++child)
-      if ((mask >> child) & 1) fill(storage.child(ref, child), depth + 1, child_corner(corner, depth, child), brick);
+      if ((mask >> child) & 1)
+        fill(storage.child(ref, child), depth + 1, child_corner(corner, depth, child), mixed, part, brick);
+  }
+
+  /// fill() of the whole tree, the root's 8 subtrees in parallel (their boxes, and so
+  /// their bricks, are disjoint), each into a brick list of its own; then one list.
+  void fill_tree() {
+    const NodeRef root{kRootArena, 0};
+    std::array<std::vector<uint64_t>, 8> parts;
+    if (!storage.has_children(root)) {
+      fill(root, 0, {0, 0, 0}, parts[0], 0, 0);
+    } else {
+      const uint8_t mask = storage.child_mask(root);
+      tbb::parallel_for(0, 8, [&](int child) {
+        if ((mask >> child) & 1) fill(storage.child(root, child), 1, child_corner({0, 0, 0}, 0, child), parts[child], child, 0);
+      });
+    }
+    std::array<uint32_t, 8> first_brick{};
+    std::size_t words = 0;
+    for (int part = 0; part < 8; ++part) {
+      first_brick[part] = static_cast<uint32_t>(words / kWordsPerBrick);
+      words += parts[part].size();
+    }
+    grid.mixed_.reserve(words);
+    for (const auto& part : parts) grid.mixed_.insert(grid.mixed_.end(), part.begin(), part.end());
+    for (uint32_t& value : grid.table_) {
+      if (value < kFirstMixed) continue;
+      const uint32_t tagged = value - kFirstMixed;
+      value = kFirstMixed + first_brick[tagged >> kPartShift] + (tagged & ((1u << kPartShift) - 1));
+    }
   }
 };
 
@@ -95,9 +129,10 @@ std::optional<ClassGrid> ClassGrid::build(const OctreeStorage& storage, float oc
     grid.size_[axis] = builder.high[axis] - builder.low[axis] + 1;
     bricks *= grid.size_[axis];
   }
-  if (bricks > max_bricks) return std::nullopt;
+  // Fewer than 2^kPartShift bricks, so that fill_tree's tagged entries fit.
+  if (bricks > std::min<std::size_t>(max_bricks, (std::size_t{1} << kPartShift) - 1)) return std::nullopt;
   grid.table_.assign(bricks, static_cast<uint32_t>(VoxelClass::unknown));
-  builder.fill(root, 0, {0, 0, 0}, 0);
+  builder.fill_tree();
   return grid;
 }
 

@@ -61,6 +61,7 @@ class ClassGrid {
   static constexpr int kBrickDepth = kTreeDepth - kBrickShift;
   static constexpr uint32_t kFirstMixed = 3;  ///< table entries below are a VoxelClass
   static constexpr uint32_t kWordsPerBrick = 512 * 2 / 64;
+  static constexpr int kPartShift = 28;  ///< while building: a table entry's root subtree
 
   static uint32_t voxel_in_brick(uint16_t x, uint16_t y, uint16_t z) {
     return static_cast<uint32_t>((x & 7) | ((y & 7) << 3) | ((z & 7) << 6));
