@@ -40,7 +40,40 @@ std::vector<Point> copy_points(const py::array& array) {
   return points;
 }
 
+// One column pair of rays (origins or directions), straight from the array into the rays.
+template <typename Source>
+void copy_into_rays(const py::array& array, Eigen::Vector3f Ray::*field, std::vector<Ray>& rays) {
+  const auto view = array.unchecked<Source, 2>();
+  for (py::ssize_t i = 0; i < view.shape(0); ++i)
+    rays[i].*field = Eigen::Vector3f(static_cast<float>(view(i, 0)), static_cast<float>(view(i, 1)), static_cast<float>(view(i, 2)));
+}
+
+void copy_into_rays(const py::array& array, Eigen::Vector3f Ray::*field, std::vector<Ray>& rays) {
+  if (py::isinstance<py::array_t<double>>(array)) {
+    copy_into_rays<double>(array, field, rays);
+  } else {
+    copy_into_rays<float>(array, field, rays);
+  }
+}
+
 }  // namespace
+
+std::vector<Ray> to_rays(const py::handle& origins, const py::handle& directions) {
+  const py::array from = checked_points(origins, "origins");
+  const py::array toward = checked_points(directions, "directions");
+  if (from.shape(0) != toward.shape(0))
+    throw py::value_error("origins and directions: expected the same number of rows, got " +
+                          std::to_string(from.shape(0)) + " and " + std::to_string(toward.shape(0)));
+  std::vector<Ray> rays(static_cast<std::size_t>(from.shape(0)));
+  copy_into_rays(from, &Ray::origin_m, rays);
+  copy_into_rays(toward, &Ray::direction, rays);
+  // NaN or Inf would make castRay's walk meaningless (its key check refuses NaN only).
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (!rays[i].origin_m.allFinite()) throw py::value_error("origins: row " + std::to_string(i) + " is not finite");
+    if (!rays[i].direction.allFinite()) throw py::value_error("directions: row " + std::to_string(i) + " is not finite");
+  }
+  return rays;
+}
 
 std::vector<Eigen::Vector3f> to_points_f(const py::handle& points, const char* what) {
   const py::array array = checked_points(points, what);

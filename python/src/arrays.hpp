@@ -6,6 +6,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <octoray/ray_cast.hpp>
+
 #include <Eigen/Core>
 #include <vector>
 
@@ -18,6 +20,10 @@ namespace py = pybind11;
 std::vector<Eigen::Vector3f> to_points_f(const py::handle& points, const char* what);
 /// @brief An (N, 3) float32 or float64 array as double points; any strides.
 std::vector<Eigen::Vector3d> to_points_d(const py::handle& points, const char* what);
+/// @brief Rays from two (N, 3) float32 or float64 arrays (any strides), float64 rounded
+/// to float. @throws as to_points_f; ValueError for row counts that differ or a NaN or
+/// Inf coordinate (naming the row).
+std::vector<Ray> to_rays(const py::handle& origins, const py::handle& directions);
 /// @brief Three finite numbers (a sequence or a (3,) array) as a float vector.
 /// @throws ValueError for NaN, Inf or another length; TypeError for non-numbers.
 Eigen::Vector3f to_vector3f(const py::handle& vector, const char* what);

@@ -56,23 +56,6 @@ py::array_t<double> probability(const TreeHandle& tree, const py::handle& points
   return result;
 }
 
-// Rays as the C++ API takes them; NaN or Inf would make castRay's walk meaningless (its
-// key check refuses NaN only), so they are refused here, naming the row.
-std::vector<Ray> to_rays(const py::handle& origins, const py::handle& directions) {
-  const std::vector<Eigen::Vector3f> from = to_points_f(origins, "origins");
-  const std::vector<Eigen::Vector3f> toward = to_points_f(directions, "directions");
-  if (from.size() != toward.size())
-    throw py::value_error("origins and directions: expected the same number of rows, got " + std::to_string(from.size()) +
-                          " and " + std::to_string(toward.size()));
-  std::vector<Ray> rays(from.size());
-  for (std::size_t i = 0; i < rays.size(); ++i) {
-    if (!from[i].allFinite()) throw py::value_error("origins: row " + std::to_string(i) + " is not finite");
-    if (!toward[i].allFinite()) throw py::value_error("directions: row " + std::to_string(i) + " is not finite");
-    rays[i] = Ray{from[i], toward[i]};
-  }
-  return rays;
-}
-
 py::tuple cast_rays(const TreeHandle& tree, const py::handle& origins, const py::handle& directions, double max_range,
                     bool ignore_unknown, int threads) {
   if (std::isnan(max_range)) throw py::value_error("max_range: must be a number (negative: unlimited)");
