@@ -11,7 +11,7 @@ if(OCTORAY_BUILD_APPS)
   list(APPEND octoray_python_test_env OCTORAY_CLI=$<TARGET_FILE:octoray_cli>)
 endif()
 
-foreach(name test_mapper test_tree test_scans test_mls test_docstrings)
+foreach(name test_mapper test_tree test_scans test_mls test_docstrings test_npy)
   add_test(NAME python_${name}
     COMMAND ${CMAKE_COMMAND} -E env ${octoray_python_test_env}
             ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/${name}.py)
