@@ -93,5 +93,24 @@ TEST(ClassGrid, LargeBatchCastsAsOctoMap) {
   }
 }
 
+TEST(ClassGrid, UnchangedTreeKeepsItsGridForSmallBatches) {
+  // Batches far too small to pay for a grid each: the caster builds one for the tree it was
+  // promised stays unchanged and casts every later batch on it; other trees are unaffected.
+  const Octree& tree = test::ouster_tree();
+  const std::vector<Ray> rays = test::hostile_rays(0.2, 3000);
+  const Octree other(tree.resolution_m(), tree.params());
+  RayCaster caster(2);
+  caster.assume_unchanged(tree);
+  std::vector<RayHit> hits;
+  for (std::size_t first = 0; first < rays.size(); first += 1000) {
+    const std::span<const Ray> batch = std::span(rays).subspan(first, 1000);
+    caster.cast(tree, batch, false, 30.0, hits);
+    for (std::size_t i = 0; i < batch.size(); ++i)
+      ASSERT_TRUE(test::same_hit(hits[i], test::octomap_cast(test::ouster_octomap(), batch[i], false, 30.0))) << first + i;
+    caster.cast(other, batch, false, 30.0, hits);
+    for (const RayHit& hit : hits) ASSERT_FALSE(hit.hit);
+  }
+}
+
 }  // namespace
 }  // namespace octoray

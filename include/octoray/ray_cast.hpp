@@ -41,6 +41,11 @@ class RayCaster {
   /// input order. The tree must not be modified meanwhile.
   void cast(const Octree& tree, std::span<const Ray> rays, bool ignore_unknown, double max_range_m,
             std::vector<RayHit>& hits);
+  /// @brief Promises that `tree` stays unchanged while this caster lives (a localizer's
+  /// map): what a large batch builds to cast on (the tree's voxel classes, about as costly
+  /// as a walk over its nodes) is then built at the first batch against it, of any size,
+  /// and kept for the next. Casting against it after a change gives wrong answers.
+  void assume_unchanged(const Octree& tree);
   int threads() const;
 
  private:

@@ -111,11 +111,14 @@ void cast_on_grid(const ClassGrid& grid, double resolution_m, float occupied_log
 /// lookups it saves: it costs about as much as a walk over the tree's nodes, and
 /// a cast ray looks up tens to hundreds of voxels. A tree whose nodes are spread far
 /// apart would need a grid much larger than itself and gets none.
+std::optional<ClassGrid> grid_of(const Octree& tree) {
+  return ClassGrid::build(detail::OctreeAccess::storage(tree), tree.params().occupied, 2 * tree.node_count() + 4096);
+}
+
 std::optional<ClassGrid> grid_for_batch(const Octree& tree, std::size_t ray_count) {
   constexpr std::size_t kNodesPerRay = 16;
-  const std::size_t nodes = tree.node_count();
-  if (ray_count * kNodesPerRay < nodes) return std::nullopt;
-  return ClassGrid::build(detail::OctreeAccess::storage(tree), tree.params().occupied, 2 * nodes + 4096);
+  if (ray_count * kNodesPerRay < tree.node_count()) return std::nullopt;
+  return grid_of(tree);
 }
 
 }  // namespace
@@ -134,6 +137,8 @@ struct RayCaster::Impl {
       : threads(thread_count > 0 ? thread_count : tbb::this_task_arena::max_concurrency()), arena(threads) {}
   int threads;
   tbb::task_arena arena;
+  const Octree* unchanged_tree = nullptr;  ///< assume_unchanged()'s, whose grid is kept
+  std::optional<std::optional<ClassGrid>> unchanged_grid;  ///< built at its first batch (may be none)
 };
 
 RayCaster::RayCaster(int threads) : impl_(std::make_unique<Impl>(threads)) {}
@@ -142,11 +147,23 @@ RayCaster::RayCaster(RayCaster&&) noexcept = default;
 RayCaster& RayCaster::operator=(RayCaster&&) noexcept = default;
 int RayCaster::threads() const { return impl_->threads; }
 
+void RayCaster::assume_unchanged(const Octree& tree) {
+  impl_->unchanged_tree = &tree;
+  impl_->unchanged_grid.reset();
+}
+
 void RayCaster::cast(const Octree& tree, std::span<const Ray> rays, bool ignore_unknown, double max_range_m,
                      std::vector<RayHit>& hits) {
   hits.resize(rays.size());
   impl_->arena.execute([&] {
-    const std::optional<ClassGrid> grid = grid_for_batch(tree, rays.size());
+    std::optional<ClassGrid> batch_grid;
+    const ClassGrid* grid = nullptr;
+    if (&tree == impl_->unchanged_tree) {
+      if (!impl_->unchanged_grid) impl_->unchanged_grid = grid_of(tree);
+      if (*impl_->unchanged_grid) grid = &**impl_->unchanged_grid;
+    } else if ((batch_grid = grid_for_batch(tree, rays.size()))) {
+      grid = &*batch_grid;
+    }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
       if (grid) {
         cast_on_grid(*grid, tree.resolution_m(), tree.params().occupied, rays, r.begin(), r.end(), ignore_unknown,

@@ -28,7 +28,9 @@ BeamSet pick_beams(const std::vector<Eigen::Vector3f>& points_sensor, int beams)
 }
 
 SensorUpdate::SensorUpdate(const Octree& map, const LocalizationOptions& options)
-    : map_(map), likelihood_(options.beam, options.inlier_sigmas), caster_(options.threads) {}
+    : map_(map), likelihood_(options.beam, options.inlier_sigmas), caster_(options.threads) {
+  caster_.assume_unchanged(map_);  // the filter's map does not change while it lives
+}
 
 void SensorUpdate::score(const std::vector<Eigen::Isometry3d>& poses, const BeamSet& beams, ParticleScores& scores) {
   const std::size_t beam_count = beams.ranges_m.size();
