@@ -6,6 +6,7 @@
 
 #include "core/huge_pages.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -52,9 +53,15 @@ struct Arena {
       if ((block >> kChunkShift) >= chunks.size()) {
         // The first chunk grows with a small tree; a tree that fills one fills the next
         // too, so later chunks are allocated whole instead of copied as they grow.
-        chunks.emplace_back().reserve(chunks.empty() ? 8 * 64 : 8 * kChunkBlocks);
+        const std::size_t capacity = chunks.empty() ? 8 * 64 : 8 * kChunkBlocks;  // before emplace_back
+        chunks.emplace_back().reserve(capacity);
       }
-      chunks.back().resize(chunks.back().size() + 8);
+      Chunk& chunk = chunks.back();
+      // The first chunk grows by a quarter, not twice, so that a tree of a few MiB keeps
+      // little spare room (8 subtrees' chunks of up to 2 MiB each).
+      if (chunk.size() == chunk.capacity())
+        chunk.reserve(std::min<std::size_t>(8 * kChunkBlocks, (chunk.capacity() + chunk.capacity() / 4 + 7) & ~std::size_t{7}));
+      chunk.resize(chunk.size() + 8);
     }
     masks[block] = mask;
     Node* nodes = block_nodes(block);
