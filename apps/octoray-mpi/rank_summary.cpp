@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "rank_summary.hpp"
 
+#include "map_summary.hpp"
 #include "rank_agreement.hpp"
 
 #include <algorithm>
@@ -13,10 +14,6 @@ namespace octoray::mpi {
 namespace {
 
 constexpr double kMiB = 1024.0 * 1024.0;
-
-void row(std::ostream& out, const char* name, uint64_t value) {
-  out << "  " << std::left << std::setw(20) << name << std::right << std::setw(14) << value << "\n";
-}
 
 }  // namespace
 
@@ -42,19 +39,12 @@ void print_rank_summary(std::ostream& out, const RunDescription& run, const Rank
   }
   out << "octoray-mpi: " << run.output.string() << " (resolution " << run.resolution_m << " m, backend "
       << run.backend << ", shard depth " << run.shard_depth << ")\n";
-  row(out, "ranks", static_cast<uint64_t>(ranks));
-  row(out, "scans", total.scans);
-  row(out, "points", total.points);
-  row(out, "non-finite skipped", total.non_finite_points);
-  row(out, "rays", total.rays);
-  row(out, "dropped rays", total.dropped_rays);
-  row(out, "ray steps", total.ray_steps);
-  row(out, "voxel updates", total.voxel_updates);
-  row(out, "nodes", run.node_count);
-  row(out, "bytes sent", bytes_sent);
-  row(out, "bytes sent / scan", total.scans > 0 ? bytes_sent / total.scans : 0);
-  out << "  " << std::left << std::setw(20) << "time total" << std::right << std::setw(14) << std::fixed
-      << std::setprecision(3) << total_s << " s\n";
+  cli::summary_row(out, "ranks", static_cast<uint64_t>(ranks));
+  cli::print_insert_counts(out, total);
+  cli::summary_row(out, "nodes", run.node_count);
+  cli::summary_row(out, "bytes sent", bytes_sent);
+  cli::summary_row(out, "bytes sent / scan", total.scans > 0 ? bytes_sent / total.scans : 0);
+  cli::summary_time_row(out, "time total", total_s);
   out << "  rank  scans   read s  traverse s  exchange s  merge s  write s  total s  updates owned  map MiB"
          "  peak MiB  sent MiB\n";
   for (int r = 0; r < ranks; ++r) {
