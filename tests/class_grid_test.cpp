@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The ClassGrid a large ray batch is cast on: each voxel's class is what the tree's
 // search answers, and the batch's casts equal liboctomap's castRay.
+#include "core/cast_lanes.hpp"
 #include "core/class_grid.hpp"
+#include "core/ray_lanes.hpp"
 #include "support/query_scene.hpp"
 
 #include <gtest/gtest.h>
@@ -91,6 +93,52 @@ TEST(ClassGrid, LargeBatchCastsAsOctoMap) {
     for (std::size_t i = distinct.size(); i < rays.size(); ++i)  // the rest repeat them
       ASSERT_TRUE(test::same_hit(hits[i], hits[i % distinct.size()])) << i;
   }
+}
+
+TEST(ClassGrid, LanesCastAsOneRayAtATime) {
+  // The AVX2 lanes against the scalar walk on the same grid, with every way a walk ends:
+  // occupied, unknown, max range (none, zero, short) and the key range's edge.
+  if (!detail::ray_lanes_available()) GTEST_SKIP() << "this CPU has no AVX2";
+  const Octree& tree = test::ouster_tree();
+  const auto grid = grid_of(tree);
+  ASSERT_TRUE(grid.has_value());
+  const std::vector<Ray> rays = test::hostile_rays(0.2, 20000);
+  for (const bool ignore_unknown : {false, true})
+    for (const double max_range_m : {-1.0, 0.0, 4.0, 30.0}) {
+      if (ignore_unknown && max_range_m <= 0.0) continue;  // each miss walks to the key range's edge
+      const detail::CastQuery query{tree.resolution_m(), tree.params().occupied, ignore_unknown, max_range_m};
+      std::vector<RayHit> lanes(rays.size()), one_by_one(rays.size());
+      detail::cast_on_grid(*grid, query, rays, 0, rays.size(), lanes);
+      detail::cast_on_grid_one_by_one(*grid, query, rays, 0, rays.size(), one_by_one);
+      for (std::size_t i = 0; i < rays.size(); ++i)
+        ASSERT_TRUE(test::same_hit(lanes[i], one_by_one[i])) << i << " ignore_unknown " << ignore_unknown << " max range " << max_range_m;
+    }
+}
+
+TEST(ClassGrid, LanesWalkToTheKeyRangeEdge) {
+  // A few voxels and rays that ignore unknown space without a max range: those that miss
+  // walk to the edge of the key range, where castRay ends them.
+  Octree tree(0.5, to_log_odds(MapConfig{}));
+  tree.update_node(Eigen::Vector3d(3.2, 0.1, 0.1), true);
+  tree.update_node(Eigen::Vector3d(0.1, -2.7, 0.3), false);
+  const auto grid = grid_of(tree);
+  ASSERT_TRUE(grid.has_value());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::vector<Ray> rays = {Ray{Eigen::Vector3f(0.1f, 0.1f, 0.1f), Eigen::Vector3f(1, 0, 0)},
+                           Ray{Eigen::Vector3f(0.1f, 0.1f, 0.1f), Eigen::Vector3f(-1, 0, 0)},
+                           Ray{Eigen::Vector3f(0.1f, 0.1f, 0.1f), Eigen::Vector3f(0, 0, 1)},
+                           Ray{Eigen::Vector3f(0.1f, 0.1f, 0.1f), Eigen::Vector3f(0, -1, -1)}};
+  for (int i = 0; i < 9; ++i) rays.push_back(Ray{Eigen::Vector3f(unit(rng), unit(rng), unit(rng)), Eigen::Vector3f(unit(rng), unit(rng), unit(rng))});
+  const auto reference = tree.to_octomap();
+  const detail::CastQuery query{tree.resolution_m(), tree.params().occupied, true, -1.0};
+  std::vector<RayHit> hits(rays.size());
+  detail::cast_on_grid(*grid, query, rays, 0, rays.size(), hits);
+  for (std::size_t i = 0; i < rays.size(); ++i)
+    ASSERT_TRUE(test::same_hit(hits[i], test::octomap_cast(*reference, rays[i], true, -1.0))) << i;
+  EXPECT_TRUE(hits[0].hit);
+  EXPECT_FALSE(hits[1].hit);
+  EXPECT_EQ(hits[1].end_key.x, 0);  // the lower edge of the key range
 }
 
 TEST(ClassGrid, UnchangedTreeKeepsItsGridForSmallBatches) {

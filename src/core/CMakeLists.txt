@@ -13,6 +13,7 @@ target_sources(octoray PRIVATE
   octree_ops.cpp
   octree_update.cpp
   ray_cast.cpp
+  cast_lanes.cpp
   octomap_engine.cpp
   discretize.cpp
   voxel_grid.cpp

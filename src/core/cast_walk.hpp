@@ -185,16 +185,8 @@ class CastWalk {
     last_axis_ = dim;
     const double entered_t = t_max_[dim];
     t_max_[dim] += t_delta_[dim];
-    if (entered_t > surely_in_range_t_) {
-      // castRay's test: float differences and squares of `end` (the voxel's float
-      // centre) and the origin, summed in double.
-      double distance_sq = 0.0;
-      for (int j = 0; j < 3; ++j) {
-        const float d = static_cast<float>(key_to_coord(current_[j], resolution_m_)) - origin_[j];
-        distance_sq += d * d;
-      }
-      if (distance_sq > max_range_sq_) return finish(false);
-    }
+    if (entered_t > surely_in_range_t_ && beyond_range(current_, origin_, resolution_m_, max_range_sq_))
+      return finish(false);
     return true;
   }
 
@@ -203,12 +195,42 @@ class CastWalk {
 
   const RayHit& result() const { return result_; }
 
+  /// The DDA as aim() set it up, for a walk that goes on elsewhere (cast_lanes.cpp).
+  struct Dda {
+    const int* step;
+    const double* t_max;
+    const double* t_delta;
+    const int* last_key;  ///< the key range's edge in step's direction (-1: none)
+    double surely_in_range_t;
+    double max_range_sq;
+  };
+  Dda dda() const { return Dda{step_, t_max_, t_delta_, last_key_, surely_in_range_t_, max_range_sq_}; }
+
+  /// castRay's max-range test of the voxel at `key`: float differences and squares of its
+  /// float centre and the origin, summed in double.
+  static bool beyond_range(const uint16_t key[3], const Eigen::Vector3f& origin_m, double resolution_m,
+                           double max_range_sq) {
+    double distance_sq = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      const float d = static_cast<float>(key_to_coord(key[j], resolution_m)) - origin_m[j];
+      distance_sq += d * d;
+    }
+    return distance_sq > max_range_sq;
+  }
+
+  /// castRay's answer when its walk ends at `key`.
+  static RayHit end_at(const Key& key, bool hit, double resolution_m) {
+    RayHit result;
+    result.hit = hit;
+    result.has_end = true;
+    result.end_key = key;
+    for (int axis = 0; axis < 3; ++axis) result.end_m[axis] = static_cast<float>(key_to_coord(key[axis], resolution_m));
+    return result;
+  }
+
  private:
   bool finish(bool hit) {
-    result_.hit = hit;
-    result_.has_end = true;
-    result_.end_key = Key{current_[0], current_[1], current_[2]};
-    for (int axis = 0; axis < 3; ++axis) result_.end_m[axis] = static_cast<float>(key_to_coord(current_[axis], resolution_m_));
+    result_ = end_at(Key{current_[0], current_[1], current_[2]}, hit, resolution_m_);
     return false;
   }
 

@@ -55,17 +55,28 @@ class ClassGrid {
 
   static constexpr int kBrickShift = 3;  ///< 8 voxels a brick edge
 
+  /// The layout, for walks that read it directly (cast_lanes.cpp): `table` holds
+  /// size[0] * size[1] * size[2] entries, x fastest, from the brick at `min`; an entry below
+  /// kFirstMixed is a VoxelClass, else mixed brick (entry - kFirstMixed), kWordsPerBrick
+  /// words of `mixed` with voxel_in_brick(x, y, z) at 2 bits each.
+  struct Layout {
+    const uint32_t* table;
+    const uint64_t* mixed;
+    const uint32_t* min;
+    const uint32_t* size;
+  };
+  Layout layout() const { return Layout{table_.data(), mixed_.data(), min_, size_}; }
+  static constexpr uint32_t kFirstMixed = 3;  ///< table entries below are a VoxelClass
+  static constexpr uint32_t kWordsPerBrick = 512 * 2 / 64;
+  static uint32_t voxel_in_brick(uint16_t x, uint16_t y, uint16_t z) {
+    return static_cast<uint32_t>((x & 7) | ((y & 7) << 3) | ((z & 7) << 6));
+  }
+
   std::size_t memory_bytes() const { return table_.size() * sizeof(uint32_t) + mixed_.size() * sizeof(uint64_t); }
 
  private:
   static constexpr int kBrickDepth = kTreeDepth - kBrickShift;
-  static constexpr uint32_t kFirstMixed = 3;  ///< table entries below are a VoxelClass
-  static constexpr uint32_t kWordsPerBrick = 512 * 2 / 64;
   static constexpr int kPartShift = 28;  ///< while building: a table entry's root subtree
-
-  static uint32_t voxel_in_brick(uint16_t x, uint16_t y, uint16_t z) {
-    return static_cast<uint32_t>((x & 7) | ((y & 7) << 3) | ((z & 7) << 6));
-  }
 
   struct Builder;
 

@@ -3,6 +3,7 @@
 // half-voxel offset), with each voxel looked up from the deepest node it shares with the
 // previous voxel instead of from the root; and batches of rays in parallel, which a large
 // batch casts on a ClassGrid built for it.
+#include "core/cast_lanes.hpp"
 #include "core/cast_walk.hpp"
 
 #include <tbb/blocked_range.h>
@@ -78,35 +79,6 @@ void cast_interleaved(const Octree& tree, std::span<const Ray> rays, std::size_t
   }
 }
 
-/// Casts rays [begin, end) with their voxels' classes from `grid`. A step stays in its
-/// brick 7 times in 8 along an axis, so the brick is looked up only when it changes.
-void cast_on_grid(const ClassGrid& grid, double resolution_m, float occupied_log_odds, std::span<const Ray> rays,
-                  std::size_t begin, std::size_t end, bool ignore_unknown, double max_range_m, std::vector<RayHit>& hits) {
-  CastWalk walk;
-  for (std::size_t i = begin; i < end; ++i) {
-    const auto origin = walk.begin(resolution_m, occupied_log_odds, rays[i].origin_m, ignore_unknown);
-    if (origin) {
-      ClassGrid::Brick brick = grid.brick(origin->x, origin->y, origin->z);
-      uint16_t brick_of[3] = {static_cast<uint16_t>(origin->x >> ClassGrid::kBrickShift),
-                              static_cast<uint16_t>(origin->y >> ClassGrid::kBrickShift),
-                              static_cast<uint16_t>(origin->z >> ClassGrid::kBrickShift)};
-      if (walk.visit(brick.at(origin->x, origin->y, origin->z)) && walk.aim(rays[i].direction, max_range_m)) {
-        while (walk.advance()) {
-          const Key key = walk.key();
-          const int axis = walk.last_axis();
-          const auto moved_to = static_cast<uint16_t>(key[axis] >> ClassGrid::kBrickShift);
-          if (moved_to != brick_of[axis]) {
-            brick_of[axis] = moved_to;
-            brick = grid.brick(key.x, key.y, key.z);
-          }
-          if (!walk.visit(brick.at(key.x, key.y, key.z))) break;
-        }
-      }
-    }
-    hits[i] = walk.result();
-  }
-}
-
 /// The grid for a batch of `ray_count` rays, when building it is cheaper than the tree
 /// lookups it saves: it costs about as much as a walk over the tree's nodes, and
 /// a cast ray looks up tens to hundreds of voxels. A tree whose nodes are spread far
@@ -166,8 +138,8 @@ void RayCaster::cast(const Octree& tree, std::span<const Ray> rays, bool ignore_
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
       if (grid) {
-        cast_on_grid(*grid, tree.resolution_m(), tree.params().occupied, rays, r.begin(), r.end(), ignore_unknown,
-                     max_range_m, hits);
+        detail::cast_on_grid(*grid, {tree.resolution_m(), tree.params().occupied, ignore_unknown, max_range_m}, rays,
+                             r.begin(), r.end(), hits);
       } else {
         cast_interleaved(tree, rays, r.begin(), r.end(), ignore_unknown, max_range_m, hits);
       }
