@@ -179,6 +179,29 @@ TEST(MlsParallel, EqualsSerialBitwise) {
   EXPECT_FALSE(serial == changed);
 }
 
+TEST(MlsParallel, EqualsSerialForScansFarApartAndOfChangingSize) {
+  // Points kilometres apart span more tiles than a dense table over their box would hold
+  // (the grouping hashes them instead), and a large scan then a small one reuse buffers.
+  std::vector<Measurement> far;
+  for (int i = 0; i < 200; ++i) {
+    const float x = (i % 2 == 0 ? -1.0f : 1.0f) * (5000.0f + 0.37f * static_cast<float>(i % 9));
+    const float y = ((i / 2) % 2 == 0 ? -1.0f : 1.0f) * (5000.0f + 0.05f * static_cast<float>(i % 7));
+    far.push_back(Measurement{x, y, 0.1f * static_cast<float>(i % 5), 1e-3f});
+  }
+  auto scene = test::bridge_scene();
+  const auto large = scene.shuffled(MlsConfig{}, 4);
+  const std::vector<Measurement> small(large.begin(), large.begin() + 100);
+  MlsMap serial, parallel;
+  for (const std::span<const Measurement> scan : {std::span<const Measurement>(far), std::span<const Measurement>(large),
+                                                  std::span<const Measurement>(small)}) {
+    serial.insert(scan, MlsBackend::serial);
+    parallel.insert(scan, MlsBackend::parallel);
+    EXPECT_TRUE(serial == parallel);
+  }
+  EXPECT_FALSE(parallel.patches_at(-5000.0, -5000.0).empty());
+  EXPECT_FALSE(parallel.patches_at(5000.0 + 0.37, -5000.0 - 0.05).empty());
+}
+
 TEST(MlsMemory, GrowsWithAreaNotPoints) {
   SceneBuilder sparse, dense;
   sparse.plane(0, 10, 0, 10, 0.0f, 0.05f);

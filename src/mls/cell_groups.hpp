@@ -21,10 +21,27 @@ struct CellGroups {
   /// memory instead of from all over the scan.
   std::vector<Measurement> ordered;
   std::vector<uint16_t> ordered_local;
+
+  /// Per measurement while grouping: its local cell (or none), tile and tile slot. Kept
+  /// with the groups so that a map inserting scan after scan reuses warm memory: fresh
+  /// buffers of a scan's size come from mmap and fault in every page each time.
+  struct Work {
+    std::vector<uint16_t> local;
+    std::vector<TileKey> keys;
+    std::vector<uint32_t> slot;
+    std::vector<uint32_t> fill;
+  } work;
 };
 
-/// Groups the usable measurements (see patch_update.hpp) by tile; counting sort, O(n).
-CellGroups group_by_tile(std::span<const Measurement> measurements, double inverse_resolution);
+/// Groups the usable measurements (see patch_update.hpp) by tile into `groups`, whose
+/// buffers are reused; counting sort, O(n).
+void group_by_tile(std::span<const Measurement> measurements, double inverse_resolution, CellGroups& groups);
+
+inline CellGroups group_by_tile(std::span<const Measurement> measurements, double inverse_resolution) {
+  CellGroups groups;
+  group_by_tile(measurements, inverse_resolution, groups);
+  return groups;
+}
 
 inline constexpr uint32_t kSortBelow = 256;
 

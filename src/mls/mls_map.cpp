@@ -16,6 +16,7 @@ namespace octoray {
 namespace detail {
 struct MlsGrid {
   TileMap<PatchTile> tiles;
+  CellGroups groups;  ///< the last insert's, kept for its buffers
 };
 }  // namespace detail
 
@@ -71,7 +72,8 @@ void MlsMap::insert(std::span<const Measurement> measurements, MlsBackend backen
     }
     return;
   }
-  const detail::CellGroups groups = detail::group_by_tile(measurements, 1.0 / config_.resolution_m);
+  detail::CellGroups& groups = grid_->groups;
+  detail::group_by_tile(measurements, 1.0 / config_.resolution_m, groups);
   std::vector<detail::PatchTile*> tiles;
   tiles.reserve(groups.tile_keys.size());
   for (const detail::TileKey key : groups.tile_keys) tiles.push_back(&grid_->tiles.get_or_create(key));
