@@ -50,13 +50,20 @@ uint32_t KeyCollector::find_or_insert(uint64_t packed) {
       slots_[slot] = packed + 1;
       slot_brick_[slot] = index;
       brick_packed_.push_back(packed);
-      if (brick_count_ == brick_chunks_.size() * kChunkBricks)
-        brick_chunks_.emplace_back(kChunkBricks);
-      brick_ref(brick_count_++) = Brick{};  // a chunk kept from an earlier scan holds old bits
+      if (brick_count_ == brick_chunks_.size() * kChunkBricks) add_chunk();
+      brick_ref(brick_count_++) = Brick{};  // a brick's first write (or a kept chunk's old bits)
       if (2 * brick_count_ > slots_.size()) grow();  // keep the load under one half
       return index;
     }
   }
+}
+
+void KeyCollector::add_chunk() {
+  constexpr std::size_t bytes = kChunkBricks * sizeof(Brick);
+  void* chunk = ::operator new(bytes, std::align_val_t(kHugePageBytes));
+  if (!brick_chunks_.empty()) advise_huge_pages(chunk, bytes);
+  // Brick is an implicit-lifetime aggregate: its objects begin in this storage when written.
+  brick_chunks_.emplace_back(static_cast<Brick*>(chunk));
 }
 
 void KeyCollector::grow() {

@@ -10,6 +10,8 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
 #include <vector>
 
@@ -88,6 +90,7 @@ class KeyCollector {
   }
   Brick& brick_ref(std::size_t i) { return brick_chunks_[i / kChunkBricks][i % kChunkBricks]; }
   uint32_t find_or_insert(uint64_t packed);
+  void add_chunk();
   void grow();
 
   /// Morton index inside a brick of the voxel (x | y << 3 | z << 6) & 511.
@@ -97,8 +100,14 @@ class KeyCollector {
   std::vector<uint32_t> slot_brick_;
   std::vector<uint64_t> brick_packed_;
   static constexpr std::size_t kChunkBricks = kHugePageBytes / sizeof(Brick);  ///< 16384 bricks
-  /// Kept by clear(), for the next scan; a chunk is one huge page.
-  std::vector<std::vector<Brick, HugePageAllocator<Brick>>> brick_chunks_;
+  /// A chunk's memory is written only brick by brick, as bricks are used, so a small scan
+  /// touches only the pages of its bricks; the first chunk stays in small pages for the
+  /// same reason, later ones are one huge page each.
+  struct ChunkFree {
+    void operator()(Brick* chunk) const { ::operator delete(chunk, std::align_val_t(kHugePageBytes)); }
+  };
+  /// Kept by clear(), for the next scan.
+  std::vector<std::unique_ptr<Brick[], ChunkFree>> brick_chunks_;
   std::size_t brick_count_ = 0;
   uint64_t last_packed_ = ~uint64_t{0};
   uint32_t last_index_ = 0;
