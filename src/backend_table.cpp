@@ -5,6 +5,7 @@
 #include "tbb/tbb_stage.hpp"
 #ifdef OCTORAY_HAVE_VULKAN
 #include "vulkan/vulkan_backend.hpp"
+#include "vulkan/vulkan_ray_caster.hpp"
 #endif
 
 namespace octoray::detail {
@@ -29,16 +30,18 @@ AutoOffer vulkan_refused() { return {false, "no Vulkan GPU: " + vulkan_not_built
 #endif
 
 constexpr BackendEntry kTable[] = {
-    // backend, name, help, unavailable reason, stage, double buffered, parallel merge, bbx limit, auto rank, auto offer, devices
+    // backend, name, help, unavailable reason, stage, double buffered, parallel merge, bbx limit, auto rank, auto offer,
+    // devices, ray caster
     {Backend::serial, "serial", "the reference, one thread", runs_anywhere, serial_stage, false, false, true, 0, nullptr,
+     nullptr, nullptr},
+    {Backend::tbb, "tbb", "TBB on the CPU's cores", runs_anywhere, tbb_stage, false, true, true, 1, always_taken, nullptr,
      nullptr},
-    {Backend::tbb, "tbb", "TBB on the CPU's cores", runs_anywhere, tbb_stage, false, true, true, 1, always_taken, nullptr},
 #ifdef OCTORAY_HAVE_VULKAN
     {Backend::vulkan, "vulkan", "a Vulkan GPU, or lavapipe on the CPU", vulkan_unavailable_reason, vulkan_stage, true,
-     true, false, 2, vulkan_auto_offer, list_vulkan_devices},
+     true, false, 2, vulkan_auto_offer, list_vulkan_devices, make_vulkan_ray_caster},
 #else
     {Backend::vulkan, "vulkan", "a Vulkan GPU, not in this build", vulkan_not_built, nullptr, true, true, false, 2,
-     vulkan_refused, nullptr},
+     vulkan_refused, nullptr, nullptr},
 #endif
 };
 

@@ -28,10 +28,11 @@ octoray_add_test(tree_file_errors_test tree_file_errors_test.cpp)
 octoray_add_test(scan_memory_test scan_memory_test.cpp)
 
 octoray_add_test(update_sort_test update_sort_test.cpp)
+octoray_add_test(ray_cast_backend_test ray_cast_backend_test.cpp)
 
 if(OCTORAY_WITH_VULKAN)
   # Vulkan tests use the library's private validation switch and the generated SPIR-V.
-  foreach(name exactness_test mapper_test)
+  foreach(name exactness_test mapper_test ray_cast_backend_test)
     target_compile_definitions(${name} PRIVATE OCTORAY_HAVE_VULKAN)
   endforeach()
   octoray_add_test(vulkan_layout_test vulkan_layout_test.cpp)

@@ -2,6 +2,7 @@
 // Ray casting results and a reusable parallel caster (Octree::cast_ray is the single ray).
 #pragma once
 
+#include <octoray/backend.hpp>
 #include <octoray/key.hpp>
 
 #include <Eigen/Core>
@@ -28,11 +29,26 @@ struct RayHit {
   Eigen::Vector3f end_m = Eigen::Vector3f::Zero();  ///< `end`: float centre of end_key
 };
 
+/// @brief Where a RayCaster casts. Every backend gives the same answers, bit for bit.
+struct RayCasterOptions {
+  /// serial: one thread; tbb: `threads` threads; vulkan: a device (the tree's voxel
+  /// classes are uploaded to it, once for a tree promised unchanged, else every batch; a
+  /// tree whose nodes are spread too far apart for them is cast on `threads` threads);
+  /// automatic: as resolve_backend() says.
+  Backend backend = Backend::tbb;
+  int threads = 0;        ///< tbb's threads; 0: all cores
+  int device_index = -1;  ///< vulkan's device (see list_compute_devices()); -1: the best usable
+};
+
 /// @brief Casts batches of rays on its own TBB task arena of `threads` threads (0: all
-/// cores). Reuse one for many batches; one batch at a time per caster.
+/// cores), or on a Vulkan device. Reuse one for many batches; one batch at a time per caster.
 class RayCaster {
  public:
   explicit RayCaster(int threads = 0);
+  /// @throws InvalidConfig for threads < 0 or device_index < -1; std::runtime_error when
+  /// the backend cannot run here (a build without Vulkan, no device, or a device that
+  /// lacks what the shader needs, such as shaderFloat64), saying why.
+  explicit RayCaster(const RayCasterOptions& options);
   ~RayCaster();
   RayCaster(RayCaster&&) noexcept;
   RayCaster& operator=(RayCaster&&) noexcept;
@@ -47,6 +63,8 @@ class RayCaster {
   /// and kept for the next. Casting against it after a change gives wrong answers.
   void assume_unchanged(const Octree& tree);
   int threads() const;
+  /// @brief The backend casting (never `automatic`).
+  Backend backend() const;
 
  private:
   struct Impl;

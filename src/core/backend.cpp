@@ -33,6 +33,13 @@ std::unique_ptr<UpdateStage> make_update_stage(Backend backend, const TraversalP
   return entry.make_stage(StageOptions{traversal, threads, device_index});
 }
 
+std::unique_ptr<GridCaster> make_grid_caster(Backend backend, int device_index) {
+  const BackendEntry& entry = backend_entry(backend);
+  if (const std::string why = entry.unavailable_reason(); !why.empty())
+    throw std::runtime_error("backend '" + std::string(entry.name) + "' is not available: " + why);
+  return entry.make_grid_caster ? entry.make_grid_caster(device_index) : nullptr;
+}
+
 }  // namespace detail
 
 std::string_view to_string(Backend backend) {

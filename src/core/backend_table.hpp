@@ -5,6 +5,7 @@
 // backend's folder; adding a backend is a folder that makes its stage and one row there.
 #pragma once
 
+#include "core/grid_caster.hpp"
 #include "core/update_stage.hpp"
 
 #include <octoray/backend.hpp>
@@ -45,6 +46,9 @@ struct BackendEntry {
   AutoOffer (*auto_offer)();  ///< null when auto_rank is 0
   /// Compute devices it can run on, as `octoray devices` lists them; null: none to choose.
   std::vector<ComputeDevice> (*devices)();
+  /// RayCaster's casts on device `device_index` (-1: the best usable); null: RayCaster
+  /// casts on the CPU's threads (one for serial).
+  std::unique_ptr<GridCaster> (*make_grid_caster)(int device_index);
 };
 
 /// Every backend of this build, in the order lists show them.
@@ -58,5 +62,9 @@ const BackendEntry& backend_entry(Backend backend);
 /// @throws std::runtime_error when the backend cannot run here, saying why.
 std::unique_ptr<UpdateStage> make_update_stage(Backend backend, const TraversalParams& traversal, int threads,
                                                int device_index);
+
+/// RayCaster's device casts for a resolved backend; null for a backend that casts on the
+/// CPU. @throws std::runtime_error when the backend cannot run here, saying why.
+std::unique_ptr<GridCaster> make_grid_caster(Backend backend, int device_index);
 
 }  // namespace octoray::detail

@@ -66,6 +66,7 @@ class ClassGrid {
     const uint32_t* size;
   };
   Layout layout() const { return Layout{table_.data(), mixed_.data(), min_, size_}; }
+  std::size_t mixed_word_count() const { return mixed_.size(); }  ///< of layout().mixed
   static constexpr uint32_t kFirstMixed = 3;  ///< table entries below are a VoxelClass
   static constexpr uint32_t kWordsPerBrick = 512 * 2 / 64;
   static uint32_t voxel_in_brick(uint16_t x, uint16_t y, uint16_t z) {

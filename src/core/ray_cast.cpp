@@ -2,15 +2,21 @@
 // OcTree::castRay step for step (its own DDA, which differs from computeRayKeys in the
 // half-voxel offset), with each voxel looked up from the deepest node it shares with the
 // previous voxel instead of from the root; and batches of rays in parallel, which a large
-// batch casts on a ClassGrid built for it.
+// batch casts on a ClassGrid built for it, or on a device (the backend table's GridCaster)
+// that the grid is copied to.
+#include "core/backend_table.hpp"
 #include "core/cast_lanes.hpp"
 #include "core/cast_walk.hpp"
+
+#include <octoray/config.hpp>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <optional>
+#include <string>
 
 namespace octoray {
 
@@ -105,28 +111,70 @@ RayHit Octree::cast_ray(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& 
 }
 
 struct RayCaster::Impl {
-  explicit Impl(int thread_count)
-      : threads(thread_count > 0 ? thread_count : tbb::this_task_arena::max_concurrency()), arena(threads) {}
+  Impl(Backend resolved, int thread_count, std::unique_ptr<detail::GridCaster> device_caster)
+      : backend(resolved),
+        threads(thread_count > 0 ? thread_count : tbb::this_task_arena::max_concurrency()),
+        arena(threads),
+        device(std::move(device_caster)) {}
+
+  /// Casts on the device, when there is one and the tree has a grid; false: the caller
+  /// casts on the CPU.
+  bool cast_on_device(const Octree& tree, std::span<const Ray> rays, bool ignore_unknown, double max_range_m,
+                      std::vector<RayHit>& hits) {
+    if (!device) return false;
+    if (&tree == unchanged_tree) {
+      if (!unchanged_grid) unchanged_grid = grid_of(tree);
+      if (!*unchanged_grid) return false;
+      if (!device_holds_unchanged_grid) device->load(**unchanged_grid);
+      device_holds_unchanged_grid = true;
+    } else {
+      const std::optional<ClassGrid> batch_grid = grid_of(tree);
+      if (!batch_grid) return false;
+      device->load(*batch_grid);
+      device_holds_unchanged_grid = false;
+    }
+    device->cast(tree.resolution_m(), rays, ignore_unknown, max_range_m, hits);
+    return true;
+  }
+
+  Backend backend;
   int threads;
   tbb::task_arena arena;
+  std::unique_ptr<detail::GridCaster> device;  ///< null: casts on the arena
   const Octree* unchanged_tree = nullptr;  ///< assume_unchanged()'s, whose grid is kept
   std::optional<std::optional<ClassGrid>> unchanged_grid;  ///< built at its first batch (may be none)
+  bool device_holds_unchanged_grid = false;
 };
 
-RayCaster::RayCaster(int threads) : impl_(std::make_unique<Impl>(threads)) {}
+RayCaster::RayCaster(int threads) : RayCaster(RayCasterOptions{Backend::tbb, std::max(threads, 0), -1}) {}
+
+RayCaster::RayCaster(const RayCasterOptions& options) {
+  if (options.threads < 0)
+    throw InvalidConfig("threads", "threads must be 0 (all cores) or more (got " + std::to_string(options.threads) + ")");
+  if (options.device_index < -1)
+    throw InvalidConfig("device_index", "device_index must be -1 (the best usable) or a device number (got " +
+                                            std::to_string(options.device_index) + ")");
+  const Backend backend = resolve_backend(options.backend);
+  const int threads = backend == Backend::serial ? 1 : options.threads;
+  impl_ = std::make_unique<Impl>(backend, threads, detail::make_grid_caster(backend, options.device_index));
+}
+
 RayCaster::~RayCaster() = default;
 RayCaster::RayCaster(RayCaster&&) noexcept = default;
 RayCaster& RayCaster::operator=(RayCaster&&) noexcept = default;
 int RayCaster::threads() const { return impl_->threads; }
+Backend RayCaster::backend() const { return impl_->backend; }
 
 void RayCaster::assume_unchanged(const Octree& tree) {
   impl_->unchanged_tree = &tree;
   impl_->unchanged_grid.reset();
+  impl_->device_holds_unchanged_grid = false;
 }
 
 void RayCaster::cast(const Octree& tree, std::span<const Ray> rays, bool ignore_unknown, double max_range_m,
                      std::vector<RayHit>& hits) {
   hits.resize(rays.size());
+  if (impl_->cast_on_device(tree, rays, ignore_unknown, max_range_m, hits)) return;
   impl_->arena.execute([&] {
     std::optional<ClassGrid> batch_grid;
     const ClassGrid* grid = nullptr;

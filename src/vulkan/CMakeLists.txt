@@ -8,7 +8,7 @@ set(OCTORAY_SHADER_DIR ${PROJECT_SOURCE_DIR}/shaders)
 set(OCTORAY_SPIRV_DIR ${PROJECT_BINARY_DIR}/generated/spirv)
 file(GLOB OCTORAY_SHADER_INCLUDES CONFIGURE_DEPENDS ${OCTORAY_SHADER_DIR}/common/*)
 set(spirv_headers)
-foreach(shader traverse compact)
+foreach(shader traverse compact cast_rays)
   set(header ${OCTORAY_SPIRV_DIR}/${shader}_spv.h)
   add_custom_command(OUTPUT ${header}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${OCTORAY_SPIRV_DIR}
@@ -36,6 +36,7 @@ set(vulkan_sources
   instance.cpp
   physical_device.cpp
   vulkan_backend.cpp
+  vulkan_ray_caster.cpp
   vulkan_stage.cpp)
 # Vulkan structs are initialised as `T info{sType}`, the rest zeroed on purpose.
 set_source_files_properties(${vulkan_sources} TARGET_DIRECTORY octoray PROPERTIES COMPILE_OPTIONS -Wno-missing-field-initializers)

@@ -57,6 +57,11 @@ void CommandStream::fill(const Buffer& buffer, VkDeviceSize offset_bytes, VkDevi
   vkCmdFillBuffer(commands_, buffer.handle(), offset_bytes, size_bytes, value);
 }
 
+void CommandStream::copy(const Buffer& from, const Buffer& to, VkDeviceSize size_bytes) {
+  const VkBufferCopy region{0, 0, size_bytes};
+  vkCmdCopyBuffer(commands_, from.handle(), to.handle(), 1, &region);
+}
+
 void CommandStream::barrier() {
   VkMemoryBarrier memory{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   memory.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT;

@@ -25,6 +25,8 @@ class CommandStream {
   /// The command buffer being recorded (valid between begin() and submit_and_wait()).
   VkCommandBuffer recording() const { return commands_; }
   void fill(const Buffer& buffer, VkDeviceSize offset_bytes, VkDeviceSize size_bytes, uint32_t value);
+  /// The first `size_bytes` of `from` into `to` (host-written data into device-local memory).
+  void copy(const Buffer& from, const Buffer& to, VkDeviceSize size_bytes);
   /// Makes all earlier transfer and compute writes visible to later transfers, compute
   /// and host reads.
   void barrier();
