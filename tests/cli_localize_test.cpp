@@ -2,8 +2,10 @@
 // `octoray localize` end to end: a simulated geb079 log localized from an off start prints
 // its RMS errors and writes a TUM trajectory that is the same on one thread or two; the
 // wrong map exits 3 with a `diverged` line; bad input exits 2 with one line and no file.
+// The serial and vulkan backends write tbb's trajectory, byte for byte.
 #include "support/cli_expect.hpp"
 
+#include <octoray/backend.hpp>
 #include <octoray/io.hpp>
 
 #include <gtest/gtest.h>
@@ -92,6 +94,34 @@ TEST(CliLocalize, ConvergesFromAnOffStartAndIsTheSameOnOneOrTwoThreads) {
   const std::string truth = file_bytes(dir / "truth.txt");
   EXPECT_EQ(line_count(truth), 31);
   EXPECT_NE(truth, bytes);
+}
+
+TEST(CliLocalize, SerialAndVulkanTrajectoriesAreTbbs) {
+  if (!std::filesystem::exists(kGeb079)) GTEST_SKIP() << kGeb079 << " is not installed (liboctomap-dev)";
+  ScratchDir dir;
+  const std::string graph = simulate_geb079(dir);
+  const std::vector<std::string> off{"--initial-offset", "0.3", "0.4", "0", "0", "0", "10", "--seed", "7"};
+  const auto run = [&](const std::string& backend) {
+    std::vector<std::string> more = off;
+    more.insert(more.end(), {"--backend", backend});
+    return run_octoray(localize_args(kGeb079, graph, dir / (backend + ".txt"), more));
+  };
+  const CommandResult tbb = run("tbb");
+  ASSERT_EQ(tbb.exit_code, 0) << tbb.err;
+  const std::string bytes = file_bytes(dir / "tbb.txt");
+  EXPECT_EQ(line_count(bytes), 31);
+  const CommandResult serial = run("serial");
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  EXPECT_EQ(file_bytes(dir / "serial.txt"), bytes);
+
+  const CommandResult vulkan = run("vulkan");
+  if (!backend_available(Backend::vulkan)) {
+    expect_refused(vulkan, 2, "octoray: backend 'vulkan' is not available: ");
+    EXPECT_FALSE(std::filesystem::exists(dir / "vulkan.txt"));
+    return;
+  }
+  ASSERT_EQ(vulkan.exit_code, 0) << vulkan.err;
+  EXPECT_EQ(file_bytes(dir / "vulkan.txt"), bytes);
 }
 
 TEST(CliLocalize, WrongMapIsReportedAsDivergence) {

@@ -9,6 +9,7 @@
 #include "core/clock.hpp"
 #include "io/atomic_file.hpp"
 
+#include <octoray/backend.hpp>
 #include <octoray/io.hpp>
 #include <octoray/localization.hpp>
 
@@ -34,12 +35,14 @@ struct LocalizeArgs {
   LocalizationOptions filter;
   DivergenceRule divergence;
   int skip_scans = 10;
+  std::string backend = "tbb";
 };
 
 const OptionNames kLocalizeOptions{
     {"particles", "--particles"},
     {"beams", "--beams"},
     {"threads", "--threads"},
+    {"device_index", "--device"},
     {"beam.max_range_m", "--max-range"},
     {"beam.hit_sigma_m", "--hit-sigma"},
     {"likelihood_exponent", "--likelihood-exponent"},
@@ -96,6 +99,7 @@ int run_localize(LocalizeArgs args) {
     args.filter.odometry.rotation_rad = radians(n[1]);
     if (n.size() == 4) args.filter.odometry.translation_fraction = n[2], args.filter.odometry.rotation_fraction = n[3];
   }
+  args.filter.backend = *parse_backend(args.backend);  // CLI11 checked the name
   validate_as_options(kLocalizeOptions, [&] {
     validate(args.filter);
     validate(spread);
@@ -120,6 +124,7 @@ int run_localize(LocalizeArgs args) {
     for (std::size_t i = 0; i < scans.size(); ++i) scans[i].T_world_sensor_odometry = odometry[i];
   }
 
+  if (args.filter.backend == Backend::automatic) std::cout << explain_backend(Backend::automatic) << "\n";
   ParticleFilter filter(map, args.filter);
   filter.initialize(initial_pose(args, truth.front()), spread);
   std::vector<LocalizationStep> steps;
@@ -209,6 +214,12 @@ void add_localize_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", args->filter.threads, "Ray-casting threads (0: all cores); the result is the same")
       ->check(at_least(0))
       ->capture_default_str();
+  cmd->add_option("--backend", args->backend,
+                  "Where the rays are cast (serial, tbb, vulkan, or auto as `octoray devices` says); the result is "
+                  "the same")
+      ->check(CLI::IsMember(backend_choices()))
+      ->capture_default_str();
+  add_device_option(*cmd, args->filter.device_index);
   cmd->callback([args, &exit_code] { exit_code = run_command([&] { return run_localize(*args); }); });
 }
 

@@ -77,6 +77,9 @@ struct LocalizationOptions {
   double inlier_sigmas = 3.0;
   std::uint64_t seed = 1;
   int threads = 0;  ///< ray-casting threads; 0: all cores. The result does not depend on it.
+  /// Where the casts run (RayCasterOptions); the result does not depend on it either.
+  Backend backend = Backend::tbb;
+  int device_index = -1;  ///< the vulkan backend's device; -1: the best usable
 };
 
 /// @brief Noisy odometry for studies and tests: each step between consecutive poses of
@@ -87,7 +90,8 @@ std::vector<Eigen::Isometry3d> perturb_odometry(const std::vector<Eigen::Isometr
 
 /// @brief Checks particles >= 1, beams >= 1, every noise, sigma and weight finite and >= 0,
 /// hit_sigma_m, max_range_m, short_rate_per_m, inlier_sigmas > 0, some weight > 0,
-/// 0 < likelihood_exponent <= 1, 0 <= resample_below_neff_fraction <= 1. @throws InvalidConfig naming the field.
+/// 0 < likelihood_exponent <= 1, 0 <= resample_below_neff_fraction <= 1, threads >= 0, device_index >= -1.
+/// @throws InvalidConfig naming the field.
 void validate(const LocalizationOptions& options);
 /// @brief Checks every sigma finite and >= 0. @throws InvalidConfig naming the field.
 void validate(const InitialSpread& spread);

@@ -47,6 +47,9 @@ void validate(const LocalizationOptions& options) {
   detail::check_positive("inlier_sigmas", options.inlier_sigmas);
   if (options.threads < 0)
     throw InvalidConfig("threads", "threads must be at least 0 (got " + std::to_string(options.threads) + ")");
+  if (options.device_index < -1)
+    throw InvalidConfig("device_index", "device_index must be -1 (the best usable) or a device number (got " +
+                                            std::to_string(options.device_index) + ")");
 }
 
 void validate(const InitialSpread& spread) {

@@ -28,7 +28,7 @@ BeamSet pick_beams(const std::vector<Eigen::Vector3f>& points_sensor, int beams)
 }
 
 SensorUpdate::SensorUpdate(const Octree& map, const LocalizationOptions& options)
-    : map_(map), likelihood_(options.beam, options.inlier_sigmas), caster_(options.threads) {
+    : map_(map), likelihood_(options.beam, options.inlier_sigmas), caster_(RayCasterOptions{options.backend, options.threads, options.device_index}) {
   caster_.assume_unchanged(map_);  // the filter's map does not change while it lives
 }
 
