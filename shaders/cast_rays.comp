@@ -62,21 +62,27 @@ float float_div(float a, float b) {
 }
 
 // ClassGrid::at: the brick's one class, or its voxel's 2 bits; unknown outside the grid.
-uint voxel_class(uint key[3]) {
-  uint brick[3];
-  for (int i = 0; i < 3; ++i) {
-    brick[i] = (key[i] >> 3) - push.grid_min[i];  // below the corner wraps to a large value
-    if (brick[i] >= push.grid_size[i]) return kUnknown;
+// A step stays in its brick 7 times in 8 along an axis, so the table is read only when the
+// brick changes (`brick` and `entry` carry the last one).
+uint voxel_class(uvec3 key, inout uvec3 brick, inout uint entry) {
+  const uvec3 grid_min = uvec3(push.grid_min[0], push.grid_min[1], push.grid_min[2]);
+  const uvec3 grid_size = uvec3(push.grid_size[0], push.grid_size[1], push.grid_size[2]);
+  const uvec3 key_brick = (key >> 3u) - grid_min;  // below the corner wraps to a large value
+  if (key_brick != brick) {
+    brick = key_brick;
+    entry = any(greaterThanEqual(brick, grid_size))
+                ? kUnknown
+                : table[(brick.z * grid_size.y + brick.y) * grid_size.x + brick.x];
   }
-  const uint entry = table[(brick[2] * push.grid_size[1] + brick[1]) * push.grid_size[0] + brick[0]];
   if (entry < kFirstMixed) return entry;
-  const uint bit = ((key[0] & 7u) | ((key[1] & 7u) << 3) | ((key[2] & 7u) << 6)) * 2u;
+  const uvec3 in_brick = key & 7u;
+  const uint bit = (in_brick.x | (in_brick.y << 3) | (in_brick.z << 6)) * 2u;
   return (mixed[(entry - kFirstMixed) * kWordsPerBrick + (bit >> 5)] >> (bit & 31u)) & 3u;
 }
 
-void finish(uint ray, bool hit, uint key[3]) {
+void finish(uint ray, bool hit, uvec3 key) {
   results[ray].flags = OCTORAY_CAST_HAS_END | (hit ? OCTORAY_CAST_HIT : 0u);
-  results[ray].key = key;
+  results[ray].key = uint[3](key.x, key.y, key.z);
 }
 
 void no_end(uint ray) {
@@ -93,15 +99,18 @@ void main() {
   const vec3 direction_in = vec3(rays[6u * ray + 3u], rays[6u * ray + 4u], rays[6u * ray + 5u]);
   const bool ignore_unknown = push.ignore_unknown != 0u;
 
-  uint current[3];
-  if (!point_to_key(origin, current)) {  // castRay sets no end
+  uint origin_key[3];
+  if (!point_to_key(origin, origin_key)) {  // castRay sets no end
     no_end(ray);
     return;
   }
+  uvec3 key = uvec3(origin_key[0], origin_key[1], origin_key[2]);
+  uvec3 brick = uvec3(0xFFFFFFFFu);  // no brick read yet
+  uint entry = kUnknown;
   if (!resume) {
-    const uint origin_class = voxel_class(current);
+    const uint origin_class = voxel_class(key, brick, entry);
     if (origin_class == kOccupied || (origin_class == kUnknown && !ignore_unknown)) {
-      finish(ray, origin_class == kOccupied, current);
+      finish(ray, origin_class == kOccupied, key);
       return;
     }
   }
@@ -120,7 +129,7 @@ void main() {
     t_delta[i] = kDoubleMax;
     if (step[i] != 0) {
       precise double half_voxel = double(step[i]) * push.resolution_m * 0.5LF;
-      precise double voxel_border = key_to_coord(current[i]) + half_voxel;
+      precise double voxel_border = key_to_coord(origin_key[i]) + half_voxel;
       precise double first = (voxel_border - double(origin[i])) / double(direction[i]);
       precise double delta = push.resolution_m / double(abs(direction[i]));
       t_max[i] = first;
@@ -142,46 +151,72 @@ void main() {
     precise double bound = (push.max_range_m - 0.8661LF * push.resolution_m - margin_m) / (1.0LF + 1e-5LF);
     surely_in_range_t = bound;
   }
+  // The walk in vectors with constant component indices: a local array indexed by the
+  // stepping axis lives in memory on some drivers (lavapipe among them).
+  dvec3 t = dvec3(t_max[0], t_max[1], t_max[2]);
   if (resume) {
-    current = states[push.states_in + item].key;
-    t_max = states[push.states_in + item].t_max;
+    const CastState state = states[push.states_in + item];
+    key = uvec3(state.key[0], state.key[1], state.key[2]);
+    t = dvec3(state.t_max[0], state.t_max[1], state.t_max[2]);
   }
+  const dvec3 t_step = dvec3(t_delta[0], t_delta[1], t_delta[2]);
+  const ivec3 key_step = ivec3(step[0], step[1], step[2]);
+  const ivec3 edge = ivec3(last_key[0], last_key[1], last_key[2]);
 
-  // CastWalk::advance and visit, at most step_budget times.
+  // CastWalk::advance and visit, at most step_budget times. The axis with the smallest
+  // tMax steps; ties go to the higher axis.
   for (uint n = 0u; n < push.step_budget; ++n) {
-    int dim;
-    if (t_max[0] < t_max[1]) dim = t_max[0] < t_max[2] ? 0 : 2;
-    else dim = t_max[1] < t_max[2] ? 1 : 2;
-    if (int(current[dim]) == last_key[dim]) {  // the edge of the key range
-      finish(ray, false, current);
+    bool at_edge;
+    double entered_t;
+    if (t.x < t.y && t.x < t.z) {
+      at_edge = int(key.x) == edge.x;
+      entered_t = t.x;
+      if (!at_edge) {
+        key.x = uint(int(key.x) + key_step.x);
+        precise double next = t.x + t_step.x;
+        t.x = next;
+      }
+    } else if (t.y < t.z) {
+      at_edge = int(key.y) == edge.y;
+      entered_t = t.y;
+      if (!at_edge) {
+        key.y = uint(int(key.y) + key_step.y);
+        precise double next = t.y + t_step.y;
+        t.y = next;
+      }
+    } else {
+      at_edge = int(key.z) == edge.z;
+      entered_t = t.z;
+      if (!at_edge) {
+        key.z = uint(int(key.z) + key_step.z);
+        precise double next = t.z + t_step.z;
+        t.z = next;
+      }
+    }
+    if (at_edge) {  // the edge of the key range
+      finish(ray, false, key);
       return;
     }
-    current[dim] = uint(int(current[dim]) + step[dim]);
-    const double entered_t = t_max[dim];
-    precise double advanced = t_max[dim] + t_delta[dim];
-    t_max[dim] = advanced;
     if (entered_t > surely_in_range_t) {
       // castRay's test: float differences and squares of the voxel's float centre and
       // the origin, summed in double.
-      precise double distance_sq = 0.0LF;
-      for (int j = 0; j < 3; ++j) {
-        precise float d = float(key_to_coord(current[j])) - origin[j];
-        precise float squared = d * d;
-        distance_sq += double(squared);
-      }
+      precise dvec3 centre = (dvec3(ivec3(key) - kTreeMaxVal) + 0.5LF) * push.resolution_m;
+      precise vec3 d = vec3(centre) - origin;
+      precise vec3 squared = d * d;
+      precise double distance_sq = double(squared.x) + double(squared.y) + double(squared.z);
       if (distance_sq > max_range_sq) {
-        finish(ray, false, current);
+        finish(ray, false, key);
         return;
       }
     }
-    const uint voxel = voxel_class(current);
+    const uint voxel = voxel_class(key, brick, entry);
     if (voxel == kOccupied || (voxel == kUnknown && !ignore_unknown)) {
-      finish(ray, voxel == kOccupied, current);
+      finish(ray, voxel == kOccupied, key);
       return;
     }
   }
   const uint slot = push.states_out + atomicAdd(counters.suspended, 1u);
-  states[slot].t_max = t_max;
-  states[slot].key = current;
+  states[slot].t_max = double[3](t.x, t.y, t.z);
+  states[slot].key = uint[3](key.x, key.y, key.z);
   states[slot].ray_index = ray;
 }
