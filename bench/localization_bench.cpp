@@ -2,13 +2,18 @@
 // The localization's ray casting and one particle-filter update in Debian's geb079.bt
 // (0.08 m): 500 particles x 100 beams of a simulated 32 x 360 LiDAR, max range 15 m.
 // BM_SerialCastRay is Octree::cast_ray in a loop; BM_RayCasterCast the same rays through
-// RayCaster on 1 and 2 threads, each in two orders; BM_FilterUpdate one ParticleFilter::update (motion,
-// 50 000 casts, weights, resampling). Counters: rays_per_s, s_per_update.
+// RayCaster on 1 and 2 threads, each in two orders; BM_CastBackend them on the serial, tbb and
+// vulkan backends side by side, the map's grid kept or rebuilt each batch; BM_FilterUpdate one
+// ParticleFilter::update (motion, 50 000 casts, weights, resampling), BM_FilterUpdateBackend on
+// each backend. Counters: rays_per_s, s_per_update.
+#include <octoray/backend.hpp>
 #include <octoray/io.hpp>
 #include <octoray/localization.hpp>
 #include <octoray/simulate.hpp>
 
 #include <benchmark/benchmark.h>
+
+#include <array>
 
 #include <cstdlib>
 #include <iostream>
@@ -116,13 +121,44 @@ void BM_RayCasterCast(benchmark::State& state) {
   set_ray_counters(state, rays.size());
 }
 
-void BM_FilterUpdate(benchmark::State& state) {
+/// Backend 0 serial, 1 tbb (2 threads), 2 vulkan (on lavapipe: the CPU's cores).
+Backend backend_of(benchmark::State& state, int argument) {
+  const Backend backend = std::array{Backend::serial, Backend::tbb, Backend::vulkan}[state.range(argument)];
+  state.SetLabel(std::string(to_string(backend)));
+  if (!backend_available(backend)) state.SkipWithError(backend_unavailable_reason(backend).c_str());
+  return backend;
+}
+
+/// The filter's casts on each backend, beam by beam. Grid kept (1): the caster was promised
+/// the map is unchanged, so the voxel-class grid is built (and uploaded to the device)
+/// once, before the timing; 0: every batch builds it (and uploads it) again.
+void BM_CastBackend(benchmark::State& state) {
+  const Backend backend = backend_of(state, 0);
+  if (!backend_available(backend)) return;
+  const Octree& tree = world();
+  const std::vector<Ray>& rays = update_rays(true);
+  RayCaster caster(RayCasterOptions{backend, 2, -1});
+  if (state.range(1) == 1) caster.assume_unchanged(tree);
+  std::vector<RayHit> hits;
+  caster.cast(tree, rays, true, kMaxRange, hits);  // builds what a kept grid keeps
+  for (auto _ : state) {
+    caster.cast(tree, rays, true, kMaxRange, hits);
+    benchmark::DoNotOptimize(hits.data());
+  }
+  set_ray_counters(state, rays.size());
+}
+
+LocalizationOptions update_options(int threads, Backend backend) {
   LocalizationOptions options;
   options.particles = kParticles;
   options.beams = kBeams;
   options.beam.max_range_m = kMaxRange;
-  options.threads = static_cast<int>(state.range(0));
-  ParticleFilter filter(world(), options);
+  options.threads = threads;
+  options.backend = backend;
+  return options;
+}
+
+void run_updates(benchmark::State& state, ParticleFilter& filter) {
   const std::vector<LocalizationScan>& scans = log().scans;
   std::size_t next = 0;
   for (auto _ : state) {
@@ -137,10 +173,26 @@ void BM_FilterUpdate(benchmark::State& state) {
                                                                benchmark::Counter::kInvert);
 }
 
+void BM_FilterUpdate(benchmark::State& state) {
+  ParticleFilter filter(world(), update_options(static_cast<int>(state.range(0)), Backend::tbb));
+  run_updates(state, filter);
+}
+
+/// One update with the casts on backend_of(0), tbb and vulkan on 2 threads.
+void BM_FilterUpdateBackend(benchmark::State& state) {
+  const Backend backend = backend_of(state, 0);
+  if (!backend_available(backend)) return;
+  ParticleFilter filter(world(), update_options(2, backend));
+  run_updates(state, filter);
+}
+
 // Arguments: [threads,] ray order (0 particle by particle, 1 beam by beam).
 BENCHMARK(BM_SerialCastRay)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RayCasterCast)->Args({1, 0})->Args({1, 1})->Args({2, 0})->Args({2, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FilterUpdate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arguments: backend (0 serial, 1 tbb, 2 vulkan)[, grid kept].
+BENCHMARK(BM_CastBackend)->ArgsProduct({{0, 1, 2}, {1, 0}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FilterUpdateBackend)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace octoray::bench
