@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // shaders/common/layout.h is compiled both as C++ and as GLSL: the member offsets the
 // compiler gives in C++ must equal the Offset decorations in the SPIR-V the build made.
+#include <common/cast_layout.h>
 #include <common/layout.h>
 #include <cstdint>  // the generated SPIR-V headers use uint32_t without including it
+#include <cast_rays_spv.h>
 #include <compact_spv.h>
 #include <traverse_spv.h>
 
@@ -64,6 +66,14 @@ const std::map<std::string, std::map<std::string, uint32_t>> kHostOffsets = {
      {HOST_MEMBER(TraverseCounters, ray_steps), HOST_MEMBER(TraverseCounters, rays),
       HOST_MEMBER(TraverseCounters, dropped_rays), HOST_MEMBER(TraverseCounters, non_finite_points),
       HOST_MEMBER(TraverseCounters, suspended), HOST_MEMBER(TraverseCounters, overflow), HOST_MEMBER(TraverseCounters, output_count)}},
+    {"CastPush",
+     {HOST_MEMBER(CastPush, resolution_m), HOST_MEMBER(CastPush, inverse_resolution), HOST_MEMBER(CastPush, max_range_m),
+      HOST_MEMBER(CastPush, grid_min), HOST_MEMBER(CastPush, grid_size), HOST_MEMBER(CastPush, ignore_unknown),
+      HOST_MEMBER(CastPush, mode), HOST_MEMBER(CastPush, item_count), HOST_MEMBER(CastPush, step_budget),
+      HOST_MEMBER(CastPush, states_in), HOST_MEMBER(CastPush, states_out)}},
+    {"CastState", {HOST_MEMBER(CastState, t_max), HOST_MEMBER(CastState, key), HOST_MEMBER(CastState, ray_index)}},
+    {"CastResult", {HOST_MEMBER(CastResult, flags), HOST_MEMBER(CastResult, key)}},
+    {"CastCounters", {HOST_MEMBER(CastCounters, suspended)}},
 };
 
 void expect_host_layout(std::span<const uint32_t> module, std::initializer_list<const char*> structs) {
@@ -80,10 +90,15 @@ TEST(VulkanLayout, TraverseShaderMatchesHost) {
 
 TEST(VulkanLayout, CompactShaderMatchesHost) { expect_host_layout(compact_spv, {"CompactPush", "TraverseCounters"}); }
 
+TEST(VulkanLayout, CastShaderMatchesHost) {
+  expect_host_layout(cast_rays_spv, {"CastPush", "CastState", "CastResult", "CastCounters"});
+}
+
 TEST(VulkanLayout, HostStructsHaveNoTailPadding) {
   // Push-constant ranges are sized with sizeof: it must end where the last member ends.
   EXPECT_EQ(sizeof(gpu::TraversePush), offsetof(gpu::TraversePush, states_out) + sizeof(uint32_t));
   EXPECT_EQ(sizeof(gpu::CompactPush), offsetof(gpu::CompactPush, invocation_count) + sizeof(uint32_t));
+  EXPECT_EQ(sizeof(gpu::CastPush), offsetof(gpu::CastPush, states_out) + sizeof(uint32_t));
 }
 
 }  // namespace
