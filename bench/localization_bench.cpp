@@ -14,7 +14,6 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
-
 #include <cstdlib>
 #include <iostream>
 #include <random>
