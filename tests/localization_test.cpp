@@ -231,6 +231,9 @@ TEST(Localization, RefusesBadOptions) {
   options = test_options();
   options.beam.hit_sigma_m = std::nan("");
   EXPECT_THROW(ParticleFilter(world, options), InvalidConfig);
+  options = test_options();
+  options.device_index = -2;
+  EXPECT_THROW(ParticleFilter(world, options), InvalidConfig);
   ParticleFilter filter(world, test_options());
   InitialSpread spread;
   spread.position_sigma_m.x() = -1.0;
