@@ -34,38 +34,54 @@ CommandResult run_mpi(int ranks, const std::vector<std::string>& args) {
 
 class MpiMapTest : public ::testing::TestWithParam<int> {};
 
-/// `octoray map` and octoray-mpi with `ranks` on the same inputs, .ot and .bt, at each depth.
-void expect_same_files(const ScratchDir& dir, int ranks, const std::vector<std::string>& inputs,
-                       const std::vector<std::string>& options, const std::vector<std::string>& shard_depths) {
+/// The number a summary row of octoray-mpi shows, or -1 without that row.
+long long summary_number(const std::string& out, const std::string& row) {
+  std::smatch match;
+  if (!std::regex_search(out, match, std::regex("\n  " + row + " +([0-9]+)\n"))) return -1;
+  return std::stoll(match[1]);
+}
+
+/// `octoray map` and octoray-mpi with `ranks` on the same inputs, .ot and .bt, with each of
+/// `rank_option_sets` (octoray-mpi's own options). Returns the exchange batches of each set's
+/// .ot run.
+std::vector<long long> expect_same_files(const ScratchDir& dir, int ranks, const std::vector<std::string>& inputs,
+                                         const std::vector<std::string>& options,
+                                         const std::vector<std::vector<std::string>>& rank_option_sets) {
+  std::vector<long long> batches;
   for (const std::string extension : {".ot", ".bt"}) {
     std::vector<std::string> map_args{"map"};
     map_args.insert(map_args.end(), inputs.begin(), inputs.end());
     map_args.insert(map_args.end(), {"-o", dir / ("single" + extension)});
     map_args.insert(map_args.end(), options.begin(), options.end());
     const CommandResult single = run_octoray(map_args);
-    ASSERT_EQ(single.exit_code, 0) << single.err;
+    EXPECT_EQ(single.exit_code, 0) << single.err;
     const std::string expected = read_file_bytes(dir / ("single" + extension));
-    for (const std::string& depth : shard_depths) {
-      const std::string output = dir / ("ranks" + depth + extension);
+    for (std::size_t set = 0; set < rank_option_sets.size(); ++set) {
+      const std::string output = dir / ("ranks" + std::to_string(set) + extension);
       std::vector<std::string> args = inputs;
-      args.insert(args.end(), {"-o", output, "--shard-depth", depth});
+      args.insert(args.end(), {"-o", output});
+      args.insert(args.end(), rank_option_sets[set].begin(), rank_option_sets[set].end());
       args.insert(args.end(), options.begin(), options.end());
       const CommandResult distributed = run_mpi(ranks, args);
-      ASSERT_EQ(distributed.exit_code, 0) << distributed.err;
-      EXPECT_TRUE(std::regex_search(distributed.out, std::regex("\n  ranks +" + std::to_string(ranks) + "\n")))
-          << distributed.out;
+      EXPECT_EQ(distributed.exit_code, 0) << distributed.err;
+      EXPECT_EQ(summary_number(distributed.out, "ranks"), ranks) << distributed.out;
+      if (extension == ".ot") batches.push_back(summary_number(distributed.out, "exchange batches"));
       EXPECT_TRUE(read_file_bytes(output) == expected)
-          << extension << " at shard depth " << depth << " on " << ranks << " ranks differs";
+          << extension << " with octoray-mpi option set " << set << " on " << ranks << " ranks differs";
     }
   }
+  return batches;
 }
 
 // At depth 15 the Ouster map at 0.4 m has pruned leaves above the shard depth (at depths 13
-// and 14), rebuilt from the shards' nodes by TopTree.
+// and 14), rebuilt from the shards' nodes by TopTree; with 0.05 MiB of exchange buffers the
+// round's updates (0.19 M a scan) go in about a hundred key ranges.
 TEST_P(MpiMapTest, OusterScansGiveTheSingleProcessBytes) {
   ScratchDir dir;
-  expect_same_files(dir, GetParam(), {ouster_scans()}, {"--resolution", "0.4", "--max-range", "30", "--threads", "1"},
-                    {"15"});
+  const std::vector<long long> batches =
+      expect_same_files(dir, GetParam(), {ouster_scans()}, {"--resolution", "0.4", "--max-range", "30", "--threads", "1"},
+                        {{"--shard-depth", "15", "--exchange-buffer-mib", "0.05"}});
+  EXPECT_GE(batches.at(0), 50);
 }
 
 // A simulated log of 5 scans: rounds of several scans a rank, the last one short; at depth 8
@@ -80,7 +96,12 @@ TEST_P(MpiMapTest, SimulatedLogGivesTheSingleProcessBytes) {
                                                "--scans", "5", "--beams", "16", "--azimuths", "360", "--max-range",
                                                "30", "--seed", "3"});
   ASSERT_EQ(simulated.exit_code, 0) << simulated.err;
-  expect_same_files(dir, GetParam(), {dir / "log.graph"}, {"--resolution", "0.2", "--threads", "1"}, {"8", "15"});
+  const std::vector<long long> batches = expect_same_files(
+      dir, GetParam(), {dir / "log.graph"}, {"--resolution", "0.2", "--threads", "1"},
+      {{"--shard-depth", "8"}, {"--shard-depth", "15"}});
+  // The default buffers hold a round of this small map: one batch a round.
+  const long long rounds = (5 + GetParam() - 1) / GetParam();
+  EXPECT_EQ(batches, (std::vector<long long>{rounds, rounds}));
 }
 
 INSTANTIATE_TEST_SUITE_P(Ranks, MpiMapTest, ::testing::Values(1, 2, 3, 4),

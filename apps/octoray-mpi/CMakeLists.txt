@@ -5,6 +5,7 @@ add_executable(octoray_mpi
   rank_agreement.cpp
   scan_dealer.cpp
   shard_table.cpp
+  update_exchange.cpp
   rank_mapper.cpp
   shard_pieces.cpp
   top_tree.cpp

@@ -28,7 +28,14 @@ namespace {
 
 using detail::seconds_since;
 
-int run_mpi_map(const cli::MapArgs& args, int shard_depth, MPI_Comm comm) {
+/// What octoray-mpi adds to `octoray map`'s arguments.
+struct RankOptions {
+  int shard_depth = 8;
+  double exchange_buffer_mib = 16.0;
+};
+
+int run_mpi_map(const cli::MapArgs& args, const RankOptions& options, MPI_Comm comm) {
+  const int shard_depth = options.shard_depth;
   const auto start = std::chrono::steady_clock::now();
   int rank = 0, ranks = 1;
   MPI_Comm_rank(comm, &rank);
@@ -42,7 +49,8 @@ int run_mpi_map(const cli::MapArgs& args, int shard_depth, MPI_Comm comm) {
     config = cli::check_before_mapping(args);
     const Backend requested = *parse_backend(args.backend);  // CLI11 checked the name
     backend = resolve_backend(requested);
-    mapper.emplace(config, backend, args.threads, args.device_index, shard_depth, comm);
+    mapper.emplace(config, backend, args.threads, args.device_index, shard_depth,
+                   static_cast<std::size_t>(options.exchange_buffer_mib * 1024 * 1024), comm);
     if (args.checkpoint_every > 0 || args.resume)
       checkpoints.emplace(args.output, cli::map_parameters(args, config), shard_depth, comm);
     if (rank == 0 && requested == Backend::automatic) std::cout << explain_backend(requested) << "\n";
@@ -78,12 +86,17 @@ int run(int argc, char** argv, MPI_Comm comm) {
   MPI_Comm_rank(comm, &rank);
   CLI::App app{"octoray-mpi: `octoray map` on MPI ranks, the same .ot/.bt (run under mpirun or srun)"};
   cli::MapArgs args;
-  int shard_depth = 8;
+  RankOptions options;
   cli::add_map_options(app, args);
-  app.add_option("--shard-depth", shard_depth,
+  app.add_option("--shard-depth", options.shard_depth,
                  "Depth of the shards the map is split into (a shard has 2^(16-D) voxels a side); any depth gives "
                  "the same file")
       ->check(CLI::Range(1, kTreeDepth - 1))
+      ->capture_default_str();
+  app.add_option("--exchange-buffer-mib", options.exchange_buffer_mib,
+                 "What a rank's buffers for sending and receiving updates hold at most: a round's updates go in "
+                 "batches of this size (8 bytes an update); any size gives the same file")
+      ->check(cli::positive_number())
       ->capture_default_str();
   app.add_option("--checkpoint-every", args.checkpoint_every,
                  "Each rank writes its part of the map (OUTPUT.rank-R.even/.odd.checkpoint) at the end of the round "
@@ -102,7 +115,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
     return cli::kExitBadInput;
   }
   try {
-    return run_mpi_map(args, shard_depth, comm);
+    return run_mpi_map(args, options, comm);
   } catch (const RankFailure& failure) {
     if (rank == 0) {
       std::cout.flush();

@@ -6,11 +6,9 @@
 #include "core/backend_table.hpp"
 #include "core/clock.hpp"
 
-#include <algorithm>
 #include <climits>
 #include <iostream>
 #include <map>
-#include <span>
 #include <string>
 
 namespace octoray::mpi {
@@ -22,7 +20,7 @@ namespace {
 
 int as_count(std::size_t n) {
   if (n > static_cast<std::size_t>(INT_MAX))
-    throw std::runtime_error("one scan's updates to one rank exceed MPI's count limit (" + std::to_string(n) + ")");
+    throw std::runtime_error("the first round's shard counts exceed MPI's count limit (" + std::to_string(n) + ")");
   return static_cast<int>(n);
 }
 
@@ -45,14 +43,15 @@ std::vector<ShardCount> gather_counts(MPI_Comm comm, int ranks, const std::vecto
 }  // namespace
 
 RankMapper::RankMapper(const MapConfig& config, Backend backend, int threads, int device_index, int shard_depth,
-                       MPI_Comm comm)
+                       std::size_t exchange_buffer_bytes, MPI_Comm comm)
     : comm_(comm),
       parallel_merge_(detail::backend_entry(backend).parallel_merge),
       arena_(threads > 0 ? threads : tbb::task_arena::automatic),
       stage_(detail::make_update_stage(backend, detail::make_traversal_params(config.resolution_m, config.max_range_m),
                                        threads, device_index)),
       tree_(config.resolution_m, to_log_odds(config)),
-      shards_(shard_depth, 1) {
+      shards_(shard_depth, 1),
+      exchange_(comm, exchange_buffer_bytes) {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &ranks_);
   shards_ = ShardTable(shard_depth, ranks_);
@@ -98,68 +97,22 @@ void RankMapper::map(ScanDealer& dealer, const std::function<void(std::uint64_t 
 }
 
 void RankMapper::exchange_and_merge(const std::vector<VoxelUpdate>& updates) {
-  auto start = std::chrono::steady_clock::now();
-  const auto n = static_cast<std::size_t>(ranks_);
-  // The sorted updates fall in runs of one shard each: grouped by owner run by run, each
-  // owner's part keeps the scan's order.
-  struct Run {
-    std::size_t begin, end;
-    int owner;
-  };
-  std::vector<Run> runs;
-  std::vector<int> send_counts(n, 0), send_offsets(n, 0), receive_counts(n, 0), receive_offsets(n, 0);
-  for (std::size_t begin = 0; begin < updates.size();) {
-    const ShardId shard = shards_.shard_of(updates[begin]);
-    std::size_t end = begin + 1;
-    while (end < updates.size() && shards_.shard_of(updates[end]) == shard) ++end;
-    runs.push_back(Run{begin, end, shards_.owner(shard)});
-    send_counts[static_cast<std::size_t>(runs.back().owner)] += static_cast<int>(end - begin);
-    begin = end;
-  }
-  for (std::size_t r = 1; r < n; ++r) send_offsets[r] = send_offsets[r - 1] + send_counts[r - 1];
-  sending_.resize(updates.size());  // keeps its capacity from round to round
-  std::vector<int> fill = send_offsets;
-  for (const Run& run : runs) {
-    std::copy(updates.begin() + static_cast<std::ptrdiff_t>(run.begin),
-              updates.begin() + static_cast<std::ptrdiff_t>(run.end),
-              sending_.begin() + fill[static_cast<std::size_t>(run.owner)]);
-    fill[static_cast<std::size_t>(run.owner)] += static_cast<int>(run.end - run.begin);
-  }
-  for (std::size_t r = 0; r < n; ++r)
-    if (static_cast<int>(r) != rank_) traffic_.bytes_sent += sizeof(VoxelUpdate) * send_counts[r];
-
-  // This rank's own part is merged from sending_, not copied through MPI.
-  const auto self = static_cast<std::size_t>(rank_);
-  const int own_count = send_counts[self];
-  send_counts[self] = 0;
-  check_mpi(MPI_Alltoall(send_counts.data(), 1, MPI_INT, receive_counts.data(), 1, MPI_INT, comm_), "MPI_Alltoall");
-  std::size_t receiving_total = static_cast<std::size_t>(receive_counts[0]);
-  for (std::size_t r = 1; r < n; ++r) {
-    receive_offsets[r] = as_count(static_cast<std::size_t>(receive_offsets[r - 1]) + receive_counts[r - 1]);
-    receiving_total += static_cast<std::size_t>(receive_counts[r]);
-  }
-  received_.resize(receiving_total);
-  check_mpi(MPI_Alltoallv(sending_.data(), send_counts.data(), send_offsets.data(), MPI_UINT64_T, received_.data(),
-                          receive_counts.data(), receive_offsets.data(), MPI_UINT64_T, comm_),
-            "MPI_Alltoallv");
-  times_.exchange_s += seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
-  traffic_.updates_owned += received_.size() + static_cast<std::size_t>(own_count);
-  all_or_none(comm_, [&] {
-    // Rank r sent the round's r-th scan: merging in rank order is merging in scan order.
-    arena_.execute([&] {
-      for (std::size_t r = 0; r < n; ++r) {
-        const std::span<const VoxelUpdate> part =
-            r == self ? std::span<const VoxelUpdate>(sending_.data() + send_offsets[r],
-                                                     static_cast<std::size_t>(own_count))
-                      : std::span<const VoxelUpdate>(received_.data() + receive_offsets[r],
-                                                     static_cast<std::size_t>(receive_counts[r]));
-        detail::apply_updates(tree_, part, parallel_merge_);
-      }
+  const double exchange_before_s = exchange_.seconds();
+  const std::uint64_t sent_before = exchange_.bytes_sent();
+  exchange_.exchange(updates, shards_, [&](OwnedParts parts) {
+    const auto start = std::chrono::steady_clock::now();
+    for (const auto& part : parts) traffic_.updates_owned += part.size();
+    all_or_none(comm_, [&] {
+      // Rank r sent the round's r-th scan: merging in rank order is merging in scan order.
+      arena_.execute([&] {
+        for (const auto& part : parts) detail::apply_updates(tree_, part, parallel_merge_);
+      });
     });
+    times_.merge_s += seconds_since(start);
   });
-  times_.merge_s += seconds_since(start);
+  times_.exchange_s += exchange_.seconds() - exchange_before_s;
+  traffic_.bytes_sent += exchange_.bytes_sent() - sent_before;
+  traffic_.batches = exchange_.batches();
 }
 
 }  // namespace octoray::mpi

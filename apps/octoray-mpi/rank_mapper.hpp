@@ -6,6 +6,7 @@
 
 #include "scan_dealer.hpp"
 #include "shard_table.hpp"
+#include "update_exchange.hpp"
 
 #include "core/update_stage.hpp"
 
@@ -26,21 +27,23 @@ namespace octoray::mpi {
 
 struct RankTimes {
   double traverse_s = 0.0;  ///< stages 1-2 of this rank's scans
-  double exchange_s = 0.0;  ///< MPI_Alltoallv and waiting for the round's slowest rank
+  double exchange_s = 0.0;  ///< MPI calls and grouping by owner, waiting for the slowest rank included
   double merge_s = 0.0;     ///< stage 3 of the updates this rank owns
 };
 
 struct RankTraffic {
   std::uint64_t bytes_sent = 0;  ///< update bytes sent to other ranks
   std::uint64_t updates_owned = 0;  ///< updates merged into this rank's tree
+  std::uint64_t batches = 0;  ///< exchange batches, every rank the same count
 };
 
 class RankMapper {
  public:
-  /// `backend`: resolved (not automatic). Throws as the Mapper does for a backend that
+  /// `backend`: resolved (not automatic). `exchange_buffer_bytes`: what the exchange's
+  /// buffers hold at most (see UpdateExchange). Throws as the Mapper does for a backend that
   /// cannot run here.
   RankMapper(const MapConfig& config, Backend backend, int threads, int device_index, int shard_depth,
-             MPI_Comm comm);
+             std::size_t exchange_buffer_bytes, MPI_Comm comm);
 
   /// Goes on from a checkpoint: its tree holds the first `scans_done` scans' updates of this
   /// rank's shards, and `shards` is the table the checkpointed run balanced.
@@ -58,8 +61,8 @@ class RankMapper {
   const RankTraffic& traffic() const { return traffic_; }
 
  private:
-  /// Sends this rank's `updates` to their owners and merges what this rank receives,
-  /// the lower (earlier) sender's scan first.
+  /// Sends this rank's `updates` to their owners and merges what this rank owns, batch by
+  /// batch, in each batch the lower (earlier) sender's scan first.
   void exchange_and_merge(const std::vector<detail::VoxelUpdate>& updates);
 
   MPI_Comm comm_;
@@ -68,10 +71,9 @@ class RankMapper {
   tbb::task_arena arena_;
   std::unique_ptr<detail::UpdateStage> stage_;
   detail::ScanUpdates computed_;
-  /// This round's updates grouped by owner, and those this rank owns (one scan's worth).
-  std::vector<detail::VoxelUpdate> sending_, received_;
   Octree tree_;
   ShardTable shards_;
+  UpdateExchange exchange_;
   bool balanced_ = false;  ///< the shard table is dealt (after the first round, or resumed)
   std::uint64_t scans_done_ = 0;  ///< over all ranks
   InsertStats stats_;

@@ -44,6 +44,7 @@ void print_rank_summary(std::ostream& out, const RunDescription& run, const Rank
   cli::summary_row(out, "nodes", run.node_count);
   cli::summary_row(out, "bytes sent", bytes_sent);
   cli::summary_row(out, "bytes sent / scan", total.scans > 0 ? bytes_sent / total.scans : 0);
+  cli::summary_row(out, "exchange batches", reports[0].traffic.batches);
   cli::summary_time_row(out, "time total", total_s);
   out << "  rank  scans   read s  traverse s  exchange s  merge s  write s  total s  updates owned  map MiB"
          "  peak MiB  sent MiB\n";
