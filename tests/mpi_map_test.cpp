@@ -3,7 +3,8 @@
 // `octoray map` writes, .ot and .bt, at shard depths where the map spans few shards and
 // where free space collapses into leaves above the shard depth; a corrupt scan on one rank ends every
 // rank with one message naming the rank and the file, exit 2 and no output; a killed rank
-// ends the job (mpirun's doing) without output; a checkpointed job resumes to the same bytes.
+// ends the job (mpirun's doing, naming the rank) without output; a checkpointed job resumes
+// to the same bytes.
 #include "support/cli_expect.hpp"
 #include "support/octomap_oracle.hpp"
 
@@ -78,9 +79,9 @@ std::vector<long long> expect_same_files(const ScratchDir& dir, int ranks, const
 // round's updates (0.19 M a scan) go in about a hundred key ranges.
 TEST_P(MpiMapTest, OusterScansGiveTheSingleProcessBytes) {
   ScratchDir dir;
-  const std::vector<long long> batches =
-      expect_same_files(dir, GetParam(), {ouster_scans()}, {"--resolution", "0.4", "--max-range", "30", "--threads", "1"},
-                        {{"--shard-depth", "15", "--exchange-buffer-mib", "0.05"}});
+  const std::vector<long long> batches = expect_same_files(
+      dir, GetParam(), {ouster_scans()}, {"--resolution", "0.4", "--max-range", "30", "--threads", "1"},
+      {{"--shard-depth", "15", "--exchange-buffer-mib", "0.05"}});
   EXPECT_GE(batches.at(0), 50);
 }
 
@@ -137,8 +138,20 @@ std::vector<pid_t> children_of(pid_t parent) {
   return children;
 }
 
-// MPI's default error handler: a rank killed mid-run makes mpirun end the others. The log is
-// the Ouster scans 10 times at 0.05 m, far longer than the second the kill waits.
+/// The MPI_COMM_WORLD rank Open MPI gave process `pid` (its OMPI_COMM_WORLD_RANK), or -1.
+int world_rank_of(pid_t pid) {
+  std::ifstream environ("/proc/" + std::to_string(pid) + "/environ");
+  const std::string name = "OMPI_COMM_WORLD_RANK=";
+  for (std::string variable; std::getline(environ, variable, '\0');)
+    if (variable.rfind(name, 0) == 0) return std::stoi(variable.substr(name.size()));
+  return -1;
+}
+
+// Open MPI 4.1 has no way for the other ranks to go on after a rank dies (no ULFM; with
+// MPI_ERRORS_RETURN and orte_enable_recovery the survivors wait forever in the collective
+// call): mpirun ends them, names the dead rank and exits with 128 + its signal, not 2
+// (docs/distributed.md, "Failures"). The log is the Ouster scans 10 times at 0.05 m, far
+// longer than the second the kill waits.
 TEST(MpiMapErrors, KilledRankEndsTheJobWithoutOutput) {
   ScratchDir dir;
   std::vector<std::string> args{"--oversubscribe", "--allow-run-as-root", "-n", "2", OCTORAY_MPI_PATH};
@@ -153,12 +166,16 @@ TEST(MpiMapErrors, KilledRankEndsTheJobWithoutOutput) {
   }
   ASSERT_EQ(ranks.size(), 2u);
   std::this_thread::sleep_for(std::chrono::seconds(1));
+  const int killed_rank = world_rank_of(ranks[1]);
+  ASSERT_GE(killed_rank, 0);
   kill(ranks[1], SIGKILL);
   const int exit_code = wait_exit_within(mpirun, 60);
   const std::string err = read_file_bytes(err_path);
-  EXPECT_NE(exit_code, 0) << err;
-  EXPECT_NE(exit_code, -1) << "mpirun did not end within 60 s of the kill";
-  EXPECT_NE(err.find("exited on signal 9"), std::string::npos) << err;
+  EXPECT_EQ(exit_code, 128 + SIGKILL) << err;
+  const std::regex names_the_rank("(mpirun|mpiexec) noticed that process rank " + std::to_string(killed_rank) +
+                                  " with PID [0-9]+ on node .* exited on signal 9");
+  EXPECT_TRUE(std::regex_search(err, names_the_rank))
+      << err;
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"mpirun.err"}));
 }
 
