@@ -84,19 +84,23 @@ void UpdateExchange::exchange_batch(std::span<const VoxelUpdate> batch, const Sh
   }
   send_offsets_[0] = 0;
   for (std::size_t r = 1; r < n; ++r) send_offsets_[r] = send_offsets_[r - 1] + send_counts_[r - 1];
-  sending_.resize(batch.size());  // keeps its capacity (one batch) from batch to batch
-  std::vector<int> fill = send_offsets_;
-  for (const Run& run : runs) {
-    std::copy(batch.begin() + static_cast<std::ptrdiff_t>(run.begin),
-              batch.begin() + static_cast<std::ptrdiff_t>(run.end),
-              sending_.begin() + fill[static_cast<std::size_t>(run.owner)]);
-    fill[static_cast<std::size_t>(run.owner)] += static_cast<int>(run.end - run.begin);
+  const auto self = static_cast<std::size_t>(rank_);
+  // A batch this rank owns whole (always on one rank) is merged where it is, not copied.
+  const bool all_own = static_cast<std::size_t>(send_counts_[self]) == batch.size();
+  if (!all_own) {
+    sending_.resize(batch.size());  // keeps its capacity (one batch) from batch to batch
+    std::vector<int> fill = send_offsets_;
+    for (const Run& run : runs) {
+      std::copy(batch.begin() + static_cast<std::ptrdiff_t>(run.begin),
+                batch.begin() + static_cast<std::ptrdiff_t>(run.end),
+                sending_.begin() + fill[static_cast<std::size_t>(run.owner)]);
+      fill[static_cast<std::size_t>(run.owner)] += static_cast<int>(run.end - run.begin);
+    }
   }
   for (std::size_t r = 0; r < n; ++r)
     if (static_cast<int>(r) != rank_) bytes_sent_ += sizeof(VoxelUpdate) * static_cast<std::size_t>(send_counts_[r]);
 
-  // This rank's own part is merged from sending_, not copied through MPI.
-  const auto self = static_cast<std::size_t>(rank_);
+  // This rank's own part is merged from sending_ (or the batch), not copied through MPI.
   const int own_count = send_counts_[self];
   send_counts_[self] = 0;
   check_mpi(MPI_Alltoall(send_counts_.data(), 1, MPI_INT, receive_counts_.data(), 1, MPI_INT, comm_),
@@ -113,8 +117,9 @@ void UpdateExchange::exchange_batch(std::span<const VoxelUpdate> batch, const Sh
             "MPI_Alltoallv");
   std::vector<std::span<const VoxelUpdate>> parts(n);
   for (std::size_t r = 0; r < n; ++r)
-    parts[r] = r == self ? std::span<const VoxelUpdate>(sending_.data() + send_offsets_[r],
-                                                        static_cast<std::size_t>(own_count))
+    parts[r] = r == self ? (all_own ? batch
+                                    : std::span<const VoxelUpdate>(sending_.data() + send_offsets_[r],
+                                                                   static_cast<std::size_t>(own_count)))
                          : std::span<const VoxelUpdate>(received_.data() + receive_offsets_[r],
                                                         static_cast<std::size_t>(receive_counts_[r]));
   seconds_ += seconds_since(start);
