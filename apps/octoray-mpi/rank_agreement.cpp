@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "rank_agreement.hpp"
 
+#include <climits>
 #include <exception>
 #include <new>
 #include <vector>
@@ -13,6 +14,12 @@ void check_mpi(int result, const char* call) {
   int length = 0;
   MPI_Error_string(result, text, &length);
   throw std::runtime_error(std::string(call) + ": " + std::string(text, static_cast<std::size_t>(length)));
+}
+
+int mpi_count(std::size_t n, const char* what) {
+  if (n > static_cast<std::size_t>(INT_MAX))
+    throw std::runtime_error(std::string(what) + " exceed MPI's count limit (" + std::to_string(n) + ")");
+  return static_cast<int>(n);
 }
 
 void all_or_none(MPI_Comm comm, const std::function<void()>& step) {

@@ -5,6 +5,7 @@
 
 #include <mpi.h>
 
+#include <cstddef>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -30,5 +31,8 @@ void all_or_none(MPI_Comm comm, const std::function<void()>& step);
 /// Calls MPI with a check: MPI's own errors abort the job by default (MPI_ERRORS_ARE_FATAL),
 /// so a returned error only comes from a communicator set to return them.
 void check_mpi(int result, const char* call);
+
+/// `n` as an MPI count; throws, naming `what` was counted, past MPI's int limit.
+int mpi_count(std::size_t n, const char* what);
 
 }  // namespace octoray::mpi

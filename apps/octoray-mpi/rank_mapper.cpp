@@ -6,10 +6,8 @@
 #include "core/backend_table.hpp"
 #include "core/clock.hpp"
 
-#include <climits>
 #include <iostream>
 #include <map>
-#include <string>
 
 namespace octoray::mpi {
 
@@ -18,16 +16,10 @@ using detail::VoxelUpdate;
 
 namespace {
 
-int as_count(std::size_t n) {
-  if (n > static_cast<std::size_t>(INT_MAX))
-    throw std::runtime_error("the first round's shard counts exceed MPI's count limit (" + std::to_string(n) + ")");
-  return static_cast<int>(n);
-}
-
 /// The first round's counts of every rank, summed by shard, on every rank.
 std::vector<ShardCount> gather_counts(MPI_Comm comm, int ranks, const std::vector<ShardCount>& mine) {
   static_assert(sizeof(ShardCount) == 2 * sizeof(uint64_t));
-  int my_values = as_count(2 * mine.size());
+  int my_values = mpi_count(2 * mine.size(), "the first round's shard counts");
   std::vector<int> values(static_cast<std::size_t>(ranks)), offsets(static_cast<std::size_t>(ranks), 0);
   check_mpi(MPI_Allgather(&my_values, 1, MPI_INT, values.data(), 1, MPI_INT, comm), "MPI_Allgather");
   for (int r = 1; r < ranks; ++r) offsets[r] = offsets[r - 1] + values[r - 1];

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <climits>
 #include <limits>
-#include <string>
 
 namespace octoray::mpi {
 
@@ -19,12 +18,6 @@ namespace {
 
 /// Above every update: the bound of a batch that takes all that is left.
 constexpr VoxelUpdate kNoBound = std::numeric_limits<VoxelUpdate>::max();
-
-int as_count(std::size_t n) {
-  if (n > static_cast<std::size_t>(INT_MAX))
-    throw std::runtime_error("one batch's updates to one rank exceed MPI's count limit (" + std::to_string(n) + ")");
-  return static_cast<int>(n);
-}
 
 }  // namespace
 
@@ -108,7 +101,8 @@ void UpdateExchange::exchange_batch(std::span<const VoxelUpdate> batch, const Sh
   std::size_t receiving_total = static_cast<std::size_t>(receive_counts_[0]);
   receive_offsets_[0] = 0;
   for (std::size_t r = 1; r < n; ++r) {
-    receive_offsets_[r] = as_count(static_cast<std::size_t>(receive_offsets_[r - 1]) + receive_counts_[r - 1]);
+    receive_offsets_[r] = mpi_count(static_cast<std::size_t>(receive_offsets_[r - 1]) + receive_counts_[r - 1],
+                                     "one batch's received updates");
     receiving_total += static_cast<std::size_t>(receive_counts_[r]);
   }
   received_.resize(receiving_total);
