@@ -3,7 +3,8 @@
 // `octoray map` writes, .ot and .bt, at shard depths where the map spans few shards and
 // where free space collapses into leaves above the shard depth; a corrupt scan on one rank ends every
 // rank with one message naming the rank and the file, exit 2 and no output; a killed rank
-// ends the job (mpirun's doing) without output; a checkpointed job resumes to the same bytes.
+// ends the job (mpirun's doing, naming the rank) without output; a checkpointed job resumes
+// to the same bytes.
 #include "support/cli_expect.hpp"
 #include "support/octomap_oracle.hpp"
 
@@ -34,38 +35,54 @@ CommandResult run_mpi(int ranks, const std::vector<std::string>& args) {
 
 class MpiMapTest : public ::testing::TestWithParam<int> {};
 
-/// `octoray map` and octoray-mpi with `ranks` on the same inputs, .ot and .bt, at each depth.
-void expect_same_files(const ScratchDir& dir, int ranks, const std::vector<std::string>& inputs,
-                       const std::vector<std::string>& options, const std::vector<std::string>& shard_depths) {
+/// The number a summary row of octoray-mpi shows, or -1 without that row.
+long long summary_number(const std::string& out, const std::string& row) {
+  std::smatch match;
+  if (!std::regex_search(out, match, std::regex("\n  " + row + " +([0-9]+)\n"))) return -1;
+  return std::stoll(match[1]);
+}
+
+/// `octoray map` and octoray-mpi with `ranks` on the same inputs, .ot and .bt, with each of
+/// `rank_option_sets` (octoray-mpi's own options). Returns the exchange batches of each set's
+/// .ot run.
+std::vector<long long> expect_same_files(const ScratchDir& dir, int ranks, const std::vector<std::string>& inputs,
+                                         const std::vector<std::string>& options,
+                                         const std::vector<std::vector<std::string>>& rank_option_sets) {
+  std::vector<long long> batches;
   for (const std::string extension : {".ot", ".bt"}) {
     std::vector<std::string> map_args{"map"};
     map_args.insert(map_args.end(), inputs.begin(), inputs.end());
     map_args.insert(map_args.end(), {"-o", dir / ("single" + extension)});
     map_args.insert(map_args.end(), options.begin(), options.end());
     const CommandResult single = run_octoray(map_args);
-    ASSERT_EQ(single.exit_code, 0) << single.err;
+    EXPECT_EQ(single.exit_code, 0) << single.err;
     const std::string expected = read_file_bytes(dir / ("single" + extension));
-    for (const std::string& depth : shard_depths) {
-      const std::string output = dir / ("ranks" + depth + extension);
+    for (std::size_t set = 0; set < rank_option_sets.size(); ++set) {
+      const std::string output = dir / ("ranks" + std::to_string(set) + extension);
       std::vector<std::string> args = inputs;
-      args.insert(args.end(), {"-o", output, "--shard-depth", depth});
+      args.insert(args.end(), {"-o", output});
+      args.insert(args.end(), rank_option_sets[set].begin(), rank_option_sets[set].end());
       args.insert(args.end(), options.begin(), options.end());
       const CommandResult distributed = run_mpi(ranks, args);
-      ASSERT_EQ(distributed.exit_code, 0) << distributed.err;
-      EXPECT_TRUE(std::regex_search(distributed.out, std::regex("\n  ranks +" + std::to_string(ranks) + "\n")))
-          << distributed.out;
+      EXPECT_EQ(distributed.exit_code, 0) << distributed.err;
+      EXPECT_EQ(summary_number(distributed.out, "ranks"), ranks) << distributed.out;
+      if (extension == ".ot") batches.push_back(summary_number(distributed.out, "exchange batches"));
       EXPECT_TRUE(read_file_bytes(output) == expected)
-          << extension << " at shard depth " << depth << " on " << ranks << " ranks differs";
+          << extension << " with octoray-mpi option set " << set << " on " << ranks << " ranks differs";
     }
   }
+  return batches;
 }
 
 // At depth 15 the Ouster map at 0.4 m has pruned leaves above the shard depth (at depths 13
-// and 14), rebuilt from the shards' nodes by TopTree.
+// and 14), rebuilt from the shards' nodes by TopTree; with 0.05 MiB of exchange buffers the
+// round's updates (0.19 M a scan) go in about a hundred key ranges.
 TEST_P(MpiMapTest, OusterScansGiveTheSingleProcessBytes) {
   ScratchDir dir;
-  expect_same_files(dir, GetParam(), {ouster_scans()}, {"--resolution", "0.4", "--max-range", "30", "--threads", "1"},
-                    {"15"});
+  const std::vector<long long> batches = expect_same_files(
+      dir, GetParam(), {ouster_scans()}, {"--resolution", "0.4", "--max-range", "30", "--threads", "1"},
+      {{"--shard-depth", "15", "--exchange-buffer-mib", "0.05"}});
+  EXPECT_GE(batches.at(0), 50);
 }
 
 // A simulated log of 5 scans: rounds of several scans a rank, the last one short; at depth 8
@@ -80,7 +97,12 @@ TEST_P(MpiMapTest, SimulatedLogGivesTheSingleProcessBytes) {
                                                "--scans", "5", "--beams", "16", "--azimuths", "360", "--max-range",
                                                "30", "--seed", "3"});
   ASSERT_EQ(simulated.exit_code, 0) << simulated.err;
-  expect_same_files(dir, GetParam(), {dir / "log.graph"}, {"--resolution", "0.2", "--threads", "1"}, {"8", "15"});
+  const std::vector<long long> batches = expect_same_files(
+      dir, GetParam(), {dir / "log.graph"}, {"--resolution", "0.2", "--threads", "1"},
+      {{"--shard-depth", "8"}, {"--shard-depth", "15"}});
+  // The default buffers hold a round of this small map: one batch a round.
+  const long long rounds = (5 + GetParam() - 1) / GetParam();
+  EXPECT_EQ(batches, (std::vector<long long>{rounds, rounds}));
 }
 
 INSTANTIATE_TEST_SUITE_P(Ranks, MpiMapTest, ::testing::Values(1, 2, 3, 4),
@@ -116,8 +138,20 @@ std::vector<pid_t> children_of(pid_t parent) {
   return children;
 }
 
-// MPI's default error handler: a rank killed mid-run makes mpirun end the others. The log is
-// the Ouster scans 10 times at 0.05 m, far longer than the second the kill waits.
+/// The MPI_COMM_WORLD rank Open MPI gave process `pid` (its OMPI_COMM_WORLD_RANK), or -1.
+int world_rank_of(pid_t pid) {
+  std::ifstream environ("/proc/" + std::to_string(pid) + "/environ");
+  const std::string name = "OMPI_COMM_WORLD_RANK=";
+  for (std::string variable; std::getline(environ, variable, '\0');)
+    if (variable.rfind(name, 0) == 0) return std::stoi(variable.substr(name.size()));
+  return -1;
+}
+
+// Open MPI 4.1 has no way for the other ranks to go on after a rank dies (no ULFM; with
+// MPI_ERRORS_RETURN and orte_enable_recovery the survivors wait forever in the collective
+// call): mpirun ends them, names the dead rank and exits with 128 + its signal, not 2
+// (docs/distributed.md, "Failures"). The log is the Ouster scans 10 times at 0.05 m, far
+// longer than the second the kill waits.
 TEST(MpiMapErrors, KilledRankEndsTheJobWithoutOutput) {
   ScratchDir dir;
   std::vector<std::string> args{"--oversubscribe", "--allow-run-as-root", "-n", "2", OCTORAY_MPI_PATH};
@@ -132,12 +166,16 @@ TEST(MpiMapErrors, KilledRankEndsTheJobWithoutOutput) {
   }
   ASSERT_EQ(ranks.size(), 2u);
   std::this_thread::sleep_for(std::chrono::seconds(1));
+  const int killed_rank = world_rank_of(ranks[1]);
+  ASSERT_GE(killed_rank, 0);
   kill(ranks[1], SIGKILL);
   const int exit_code = wait_exit_within(mpirun, 60);
   const std::string err = read_file_bytes(err_path);
-  EXPECT_NE(exit_code, 0) << err;
-  EXPECT_NE(exit_code, -1) << "mpirun did not end within 60 s of the kill";
-  EXPECT_NE(err.find("exited on signal 9"), std::string::npos) << err;
+  EXPECT_EQ(exit_code, 128 + SIGKILL) << err;
+  const std::regex names_the_rank("(mpirun|mpiexec) noticed that process rank " + std::to_string(killed_rank) +
+                                  " with PID [0-9]+ on node .* exited on signal 9");
+  EXPECT_TRUE(std::regex_search(err, names_the_rank))
+      << err;
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"mpirun.err"}));
 }
 
