@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `octoray map --points --height --grid`: one pass over the scans writes every
-// representation asked for, each equal to what the library builds; bad ones write nothing.
+// `octoray map --points --height --grid --elevation --extended`: one pass over the scans
+// writes every representation asked for, each equal to what the library builds; bad ones
+// write nothing.
 #include "support/cli_expect.hpp"
 #include "support/cli_runner.hpp"
 
+#include <octoray/elevation.hpp>
 #include <octoray/height_map.hpp>
 #include <octoray/io.hpp>
 
@@ -29,7 +31,8 @@ TEST(CliRepresentations, OnePassWritesEveryRepresentation) {
       run_octoray({"map", kOusterGraph, "-o", dir / "map.ot", "--resolution", "0.2", "--max-range", "30",
                    "--backend", "tbb", "--points", dir / "points.ply", "--height", dir / "height.png",
                    "--height-resolution", "0.5", "--grid", dir / "grid.npy", "--grid-bounds", "-5", "-4", "-1", "6",
-                   "3", "2"});
+                   "3", "2", "--elevation", dir / "elevation.png", "--elevation-resolution", "0.5", "--extended",
+                   dir / "extended.png", "--mls", dir / "map.mls", "--mls-resolution", "0.5"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_NE(result.out.find("points: " + (dir / "points.ply") + ": "), std::string::npos) << result.out;
   EXPECT_NE(result.out.find("height: " + (dir / "height.png") + ": "), std::string::npos) << result.out;
@@ -66,6 +69,18 @@ TEST(CliRepresentations, OnePassWritesEveryRepresentation) {
   };
   EXPECT_EQ(be32(16), uint32_t(bounds.second.x - bounds.first.x + 1));
   EXPECT_EQ(be32(20), uint32_t(bounds.second.y - bounds.first.y + 1));
+  // The elevation map and the extended elevation map (MLS) see the same points in cells of
+  // the same size: their pictures have the height map's size.
+  for (const char* name : {"elevation.png", "extended.png"}) {
+    EXPECT_EQ(file_bytes(dir / name).substr(16, 8), png.substr(16, 8)) << name;
+    EXPECT_NE(result.out.find(std::string(name).substr(0, std::string(name).size() - 4) + ": " + (dir / name) + ": "),
+              std::string::npos)
+        << result.out;
+  }
+  const CommandResult render =
+      run_octoray({"mls", "render", dir / "map.mls", "-o", dir / "rendered.png", "--layer", "extended"});
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  EXPECT_EQ(file_bytes(dir / "rendered.png"), file_bytes(dir / "extended.png"));
 
   // The grid: each voxel the value of the octree written in the same run.
   const Octree tree = read_tree(dir / "map.ot", to_log_odds(MapConfig{}));
@@ -87,6 +102,42 @@ TEST(CliRepresentations, OnePassWritesEveryRepresentation) {
   EXPECT_GT(known, 1000u);
 }
 
+TEST(CliRepresentations, ElevationNpyIsTheLibrarysKalmanMap) {
+  ScratchDir dir;
+  const CommandResult result = run_octoray({"map", kOusterGraph, "-o", dir / "map.bt", "--resolution", "0.4",
+                                            "--max-range", "30", "--elevation", dir / "elevation.npy",
+                                            "--elevation-resolution", "0.3"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  MlsConfig config;
+  config.max_range_m = 30.0;
+  ElevationMap expected(0.3);
+  const auto source = open_scan_source(kOusterGraph);
+  while (const auto scan = source->next()) expected.insert(to_measurements(*scan, config));
+  const auto bounds = *expected.cell_bounds();
+  const std::size_t nx = bounds.second.x - bounds.first.x + 1, ny = bounds.second.y - bounds.first.y + 1;
+  EXPECT_NE(result.out.find("elevation: " + (dir / "elevation.npy") + ": " + std::to_string(expected.cell_count()) +
+                            " cells of 0.3 m, " + std::to_string(nx) + " x " + std::to_string(ny) + " x 2"),
+            std::string::npos)
+      << result.out;
+  const std::string npy = file_bytes(dir / "elevation.npy");
+  const std::size_t header_length = uint8_t(npy[8]) | (uint8_t(npy[9]) << 8);
+  ASSERT_EQ(npy.size(), 10 + header_length + nx * ny * 2 * sizeof(float));
+  std::size_t known = 0;
+  for (std::size_t i = 0; i < nx; ++i)
+    for (std::size_t j = 0; j < ny; ++j) {
+      float mean_variance[2];
+      const std::size_t at = 10 + header_length + (i * ny + j) * 2 * sizeof(float);
+      std::memcpy(mean_variance, npy.data() + at, sizeof mean_variance);
+      const auto cell = expected.cell(CellIndex{bounds.first.x + int32_t(i), bounds.first.y + int32_t(j)});
+      ASSERT_EQ(bool(cell), !std::isnan(mean_variance[0])) << i << " " << j;
+      if (!cell) continue;
+      EXPECT_EQ(mean_variance[0], cell->mean_m) << i << " " << j;
+      EXPECT_EQ(mean_variance[1], cell->variance_m2) << i << " " << j;
+      ++known;
+    }
+  EXPECT_EQ(known, expected.cell_count());
+}
+
 TEST(CliRepresentations, BadGridOrOutputsAreOneLineAndNoFile) {
   ScratchDir dir;
   const std::set<std::string> before = files_in(dir.path());
@@ -105,8 +156,17 @@ TEST(CliRepresentations, BadGridOrOutputsAreOneLineAndNoFile) {
   expect_refused(with({"--grid", dir / "g.txt"}), 2, "octoray: " + (dir / "g.txt") + ": unknown output extension");
   expect_refused(with({"--points", dir / "p.ply", "--points-voxel", "-1"}), 2, "octoray: --points-voxel");
   expect_refused(with({"--height", dir / "h.png", "--height-resolution", "0"}), 2, "octoray: --height-resolution");
+  expect_refused(with({"--elevation", dir / "e.png", "--elevation-resolution", "0"}), 2,
+                 "octoray: --elevation-resolution");
+  expect_refused(with({"--elevation", dir / "e.png", "--elevation-resolution", "nan"}), 2,
+                 "octoray: --elevation-resolution");
+  expect_refused(with({"--elevation", dir / "e.tif"}), 2, "octoray: " + (dir / "e.tif") + ": unknown output extension");
+  expect_refused(with({"--extended", dir / "x.npy"}), 2, "octoray: " + (dir / "x.npy") + ": unknown output extension");
+  expect_refused(with({"--extended", dir / "x.png", "--robot-height", "-1"}), 2, "octoray: --robot-height");
   expect_refused(with({"--points", dir / "p.ply", "--checkpoint-every", "1"}), 2,
-                 "octoray: --mls, --points, --height and --grid cannot be combined");
+                 "octoray: --mls, --extended, --elevation, --points, --height and --grid cannot be combined");
+  expect_refused(with({"--elevation", dir / "e.npy", "--checkpoint-every", "1"}), 2,
+                 "octoray: --mls, --extended, --elevation, --points, --height and --grid cannot be combined");
   EXPECT_EQ(files_in(dir.path()), before);
 }
 

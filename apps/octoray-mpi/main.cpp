@@ -21,6 +21,8 @@
 
 #include <iostream>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 namespace octoray::mpi {
 
@@ -38,7 +40,11 @@ int run_mpi_map(const cli::MapArgs& args, int shard_depth, MPI_Comm comm) {
   std::optional<RankMapper> mapper;
   std::optional<RankCheckpoints> checkpoints;
   all_or_none(comm, [&] {
-    if (!args.mls.path.empty()) throw std::invalid_argument("--mls: not distributed; use octoray map for MLS maps");
+    if (args.mls.any())
+      throw std::invalid_argument(std::string(!args.mls.path.empty()            ? "--mls"
+                                              : !args.mls.extended_path.empty() ? "--extended"
+                                                                                : "--elevation") +
+                                  ": not distributed; use octoray map for surface maps");
     config = cli::check_before_mapping(args);
     const Backend requested = *parse_backend(args.backend);  // CLI11 checked the name
     backend = resolve_backend(requested);

@@ -60,15 +60,17 @@ ScanSourceOptions source_options(const MapArgs& args) {
 MapConfig check_before_mapping(const MapArgs& args) {
   const MapConfig config = map_config(args);
   validate_as_options(kMapOptions, [&] { validate(MapperOptions{Backend::automatic, args.threads, args.device_index}); });
-  if ((!args.mls.path.empty() || args.more.any()) && (args.checkpoint_every > 0 || args.resume))
-    throw std::invalid_argument("--mls, --points, --height and --grid cannot be combined with --checkpoint-every or "
-                                "--resume: checkpoints hold the octree only");
+  if ((args.mls.any() || args.more.any()) && (args.checkpoint_every > 0 || args.resume))
+    throw std::invalid_argument("--mls, --extended, --elevation, --points, --height and --grid cannot be combined with "
+                                "--checkpoint-every or --resume: checkpoints hold the octree only");
   std::vector<std::filesystem::path> inputs = args.inputs;  // with the pose files they read
   if (!args.pose_file.empty()) inputs.push_back(args.pose_file);
   for (const auto& input : args.inputs)
     if (input.extension() == ".bin") inputs.push_back(input.parent_path() / "poses.txt");
   check_output(args.output, {".ot", ".bt"}, inputs);
   if (!args.mls.path.empty()) check_output(args.mls.path, {".mls"}, inputs);
+  if (!args.mls.extended_path.empty()) check_output(args.mls.extended_path, {".png"}, inputs);
+  if (!args.mls.elevation_path.empty()) check_output(args.mls.elevation_path, {".png", ".npy"}, inputs);
   if (!args.more.points_path.empty()) check_output(args.more.points_path, {".ply"}, inputs);
   if (!args.more.height_path.empty()) check_output(args.more.height_path, {".png"}, inputs);
   if (!args.more.grid_path.empty()) check_output(args.more.grid_path, {".npy"}, inputs);

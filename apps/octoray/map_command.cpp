@@ -157,7 +157,7 @@ int finish_stopped(const MapArgs& args, const Mapper& mapper, std::optional<Chec
   std::error_code ignored;
   std::cerr << "the map so far is in " << partial.string() << "; " << args.output.string()
             << (std::filesystem::exists(args.output, ignored) ? " was left as it was" : " was not written")
-            << (args.mls.path.empty() && !args.more.any() ? "" : "; the other representations were not written")
+            << (!args.mls.any() && !args.more.any() ? "" : "; the other representations were not written")
             << (checkpoints ? "; continue with --resume" : "") << std::endl;
   return 128 + signal;
 }

@@ -94,8 +94,10 @@ void add_mls_command(CLI::App& app, int& exit_code) {
   CLI::App* render = mls->add_subcommand("render", "Render a layer as PNG, one pixel a cell, north up");
   render->add_option("file", args->input, "Map (.mls)")->required();
   render->add_option("-o,--output", args->output, "Output .png")->required();
-  render->add_option("--layer", args->layer, "top: highest surface; bottom: lowest; class: traversability")
-      ->check(CLI::IsMember({"top", "bottom", "class"}))
+  render->add_option("--layer", args->layer,
+                     "top: highest surface; bottom: lowest; class: traversability; extended: the extended elevation "
+                     "map's class (seen from above grey, vertical blue, gap yellow)")
+      ->check(CLI::IsMember({"top", "bottom", "class", "extended"}))
       ->capture_default_str();
   render->callback(run(run_render));
 

@@ -31,7 +31,10 @@ void write_mls_ply(const MlsMap& map, const std::filesystem::path& path, const T
 enum class MlsLayer {
   top,     ///< height of each cell's highest patch, colour-mapped
   bottom,  ///< height of each cell's lowest patch, colour-mapped
-  classes  ///< class of the highest patch, coloured as in write_mls_ply; gap cells yellow
+  classes,  ///< class of the highest patch, coloured as in write_mls_ply; gap cells yellow
+  /// the extended elevation map's class (extended_cell with the map's robot height):
+  /// seen from above grey, vertical blue, gap yellow
+  extended
 };
 std::optional<MlsLayer> parse_mls_layer(std::string_view name);
 

@@ -3,6 +3,7 @@ find_package(PNG REQUIRED)
 target_link_libraries(octoray PRIVATE ZLIB::ZLIB PNG::PNG)
 target_sources(octoray PRIVATE
   cell_groups.cpp
+  elevation_files.cpp
   elevation_map.cpp
   height_map.cpp
   measurements.cpp

@@ -7,6 +7,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 
@@ -69,9 +70,19 @@ std::optional<ElevationCell> ElevationMap::cell(CellIndex cell) const {
   return tile->cells[detail::local_index(cell)];
 }
 
-std::optional<ElevationCell> ElevationMap::at(double x_m, double y_m) const {
+CellIndex ElevationMap::cell_of(double x_m, double y_m) const {
   const double inverse = 1.0 / resolution_m_;
-  return cell(CellIndex{detail::cell_coordinate(x_m, inverse), detail::cell_coordinate(y_m, inverse)});
+  return CellIndex{detail::cell_coordinate(x_m, inverse), detail::cell_coordinate(y_m, inverse)};
+}
+
+std::optional<ElevationCell> ElevationMap::at(double x_m, double y_m) const { return cell(cell_of(x_m, y_m)); }
+
+void ElevationMap::for_each_cell(const std::function<void(CellIndex, const ElevationCell&)>& visit) const {
+  for (const detail::TileKey key : grid_->tiles.sorted_keys()) {
+    const ElevationTile& tile = *grid_->tiles.find(key);
+    for (uint32_t local = 0; local < detail::kTileCells; ++local)
+      if (tile.cells[local].variance_m2 != 0.0f) visit(detail::cell_from(key, local), tile.cells[local]);
+  }
 }
 
 std::size_t ElevationMap::cell_count() const {
@@ -83,6 +94,16 @@ std::size_t ElevationMap::cell_count() const {
 
 std::size_t ElevationMap::memory_bytes() const {
   return sizeof(*this) + grid_->tiles.table_bytes() + grid_->tiles.size() * sizeof(ElevationTile);
+}
+
+std::optional<std::pair<CellIndex, CellIndex>> ElevationMap::cell_bounds() const {
+  std::optional<std::pair<CellIndex, CellIndex>> bounds;
+  for_each_cell([&](CellIndex c, const ElevationCell&) {
+    if (!bounds) bounds.emplace(c, c);
+    bounds->first = CellIndex{std::min(bounds->first.x, c.x), std::min(bounds->first.y, c.y)};
+    bounds->second = CellIndex{std::max(bounds->second.x, c.x), std::max(bounds->second.y, c.y)};
+  });
+  return bounds;
 }
 
 std::string_view to_string(ExtendedClass extended_class) {

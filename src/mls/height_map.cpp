@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "io/png_file.hpp"
-#include "mls/mls_colours.hpp"
+#include "mls/height_png.hpp"
 #include "mls/tile_grid.hpp"
 
 #include <octoray/height_map.hpp>
@@ -111,25 +110,9 @@ std::optional<std::pair<CellIndex, CellIndex>> HeightMap::cell_bounds() const {
 }
 
 void write_height_png(const HeightMap& map, const std::filesystem::path& path) {
-  const auto bounds = map.cell_bounds();
-  if (!bounds) throw IoError(path.string() + ": the height map is empty, nothing to render");
-  const auto width = static_cast<std::size_t>(int64_t{bounds->second.x} - bounds->first.x + 1);
-  const auto height = static_cast<std::size_t>(int64_t{bounds->second.y} - bounds->first.y + 1);
-  detail::check_png_size(path, width, height, "cells");
-  std::vector<float> heights;
-  map.for_each_cell([&](CellIndex, const HeightCell& c) { heights.push_back(static_cast<float>(c.mean_m)); });
-  const auto range = colour_range(std::move(heights));
-  const double low = range.first, high = range.second;
-  detail::RgbImage image(static_cast<uint32_t>(width), static_cast<uint32_t>(height), 0);
-  map.for_each_cell([&](CellIndex c, const HeightCell& cell) {
-    const Rgb colour = height_colour((cell.mean_m - low) / (high - low));
-    uint8_t* pixel = image.at(static_cast<std::size_t>(c.x - bounds->first.x),
-                              static_cast<std::size_t>(bounds->second.y - c.y));  // north up
-    pixel[0] = colour.r;
-    pixel[1] = colour.g;
-    pixel[2] = colour.b;
+  detail::write_heights_png(path, "height map", map.cell_bounds(), [&](const auto& visit) {
+    map.for_each_cell([&](CellIndex c, const HeightCell& cell) { visit(c, cell.mean_m); });
   });
-  detail::write_png(image, path);
 }
 
 }  // namespace octoray

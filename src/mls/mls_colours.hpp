@@ -2,6 +2,7 @@
 // Colours shared by the PLY export and the PNG renders.
 #pragma once
 
+#include <octoray/elevation.hpp>
 #include <octoray/traversability.hpp>
 
 #include <algorithm>
@@ -25,6 +26,17 @@ inline Rgb class_colour(PatchClass patch_class) {
   return {};
 }
 inline constexpr Rgb kGapColour{240, 210, 40};
+
+/// Extended elevation classes: vertical as the vertical patch class, gap as gap cells.
+inline Rgb extended_colour(ExtendedClass extended_class) {
+  switch (extended_class) {
+    case ExtendedClass::seen_from_above: return {170, 170, 170};
+    case ExtendedClass::vertical: return class_colour(PatchClass::vertical);
+    case ExtendedClass::gap: return kGapColour;
+    case ExtendedClass::unknown: break;
+  }
+  return {};
+}
 
 /// Height colour map from blue (low) through green and yellow to red (high), t in [0, 1].
 inline Rgb height_colour(double t) {

@@ -24,6 +24,7 @@ std::optional<MlsLayer> parse_mls_layer(std::string_view name) {
   if (name == "top") return MlsLayer::top;
   if (name == "bottom") return MlsLayer::bottom;
   if (name == "class") return MlsLayer::classes;
+  if (name == "extended") return MlsLayer::extended;
   return std::nullopt;
 }
 
@@ -40,7 +41,9 @@ void write_mls_png(const MlsMap& map, const std::filesystem::path& path, MlsLaye
   detail::RgbImage image(static_cast<uint32_t>(width), static_cast<uint32_t>(height), 0);
   map.for_each_cell([&](CellIndex cell, std::span<const Patch> patches) {
     Rgb colour;
-    if (layer == MlsLayer::classes) {
+    if (layer == MlsLayer::extended) {
+      colour = extended_colour(extended_cell(map, cell).cell_class);
+    } else if (layer == MlsLayer::classes) {
       colour = extended_cell(map, cell).cell_class == ExtendedClass::gap
                    ? kGapColour
                    : class_colour(classify_patch(map, cell, patches.size() - 1, config));
