@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A point query on each map representation of the same scans (docs/representations.md):
-// the octree's search, the dense grid's voxel, the height map's and the MLS map's cell,
-// and the point cloud's nearest point (no structure: a scan of every point). Argument 0:
+// the octree's search, the dense grid's voxel, the height map's, the elevation map's and
+// the MLS map's cell, the extended elevation class of the MLS cell, and the point cloud's
+// nearest point (no structure: a scan of every point). Argument 0:
 // the Ouster scans, 1: the KITTI scans; 0.2 m voxels and cells, 30 m max range. Queries
 // are uniform in the scans' box; counter `s_per_query`: wall time per query.
 #include "bench_data.hpp"
 
+#include <octoray/elevation.hpp>
 #include <octoray/height_map.hpp>
 #include <octoray/io.hpp>
 #include <octoray/mapper.hpp>
@@ -30,6 +32,7 @@ struct Representations {
   std::optional<VoxelGridMapper> grid;
   std::optional<HeightMap> height;
   std::optional<MlsMap> mls;
+  std::optional<ElevationMap> elevation;
   std::vector<Eigen::Vector3d> queries;
 };
 
@@ -56,11 +59,13 @@ const Representations& representations(int dataset) {
   mls_config.resolution_m = kResolution;
   mls_config.max_range_m = kMaxRange;
   r->mls.emplace(mls_config);
+  r->elevation.emplace(kResolution);
   for (const Scan& scan : r->scans) {
     mapper.insert(scan);
     bounds.add(scan);
     r->height->insert(scan);
     r->mls->insert(scan);
+    r->elevation->insert(to_measurements(scan, mls_config));
     for (const auto& p : scan.points_world)
       if (p.allFinite() && (p - scan.origin_world).norm() <= kMaxRange) r->points.push_back(p);
   }
@@ -115,6 +120,20 @@ void BM_MlsCell(benchmark::State& state) {
   per_query(state, r.queries.size());
 }
 
+void BM_ElevationCell(benchmark::State& state) {
+  const Representations& r = representations(int(state.range(0)));
+  for (auto _ : state)
+    for (const auto& q : r.queries) benchmark::DoNotOptimize(r.elevation->at(q.x(), q.y()));
+  per_query(state, r.queries.size());
+}
+
+void BM_ExtendedCell(benchmark::State& state) {
+  const Representations& r = representations(int(state.range(0)));
+  for (auto _ : state)
+    for (const auto& q : r.queries) benchmark::DoNotOptimize(extended_cell(*r.mls, r.mls->cell_of(q.x(), q.y())));
+  per_query(state, r.queries.size());
+}
+
 void BM_PointCloudNearest(benchmark::State& state) {
   const Representations& r = representations(int(state.range(0)));
   constexpr std::size_t kQueries = 200;  // each one reads every point
@@ -132,6 +151,8 @@ BENCHMARK(BM_OctreeSearch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridVoxel)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_HeightCell)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MlsCell)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ElevationCell)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExtendedCell)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PointCloudNearest)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
