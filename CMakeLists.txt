@@ -20,6 +20,25 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(octomap REQUIRED)
 find_package(TBB REQUIRED)
+# OpenVDB for `octoray map --grid OUT.vdb`: on when found. Found by hand: Debian's
+# libopenvdb-dev ships no CMake config, only OpenVDB's FindOpenVDB.cmake, which requires
+# Boost iostreams and brings its own FindTBB. The library needs TBB (linked already) and,
+# for OpenVDB 10's half floats, Imath.
+find_path(OCTORAY_OPENVDB_INCLUDE_DIR openvdb/openvdb.h)
+find_library(OCTORAY_OPENVDB_LIBRARY openvdb)
+find_package(Imath CONFIG QUIET)
+if(OCTORAY_OPENVDB_INCLUDE_DIR AND OCTORAY_OPENVDB_LIBRARY AND TARGET Imath::Imath)
+  set(OCTORAY_OPENVDB_FOUND ON)
+else()
+  set(OCTORAY_OPENVDB_FOUND OFF)
+endif()
+option(OCTORAY_WITH_OPENVDB "Write the dense voxel grid as OpenVDB .vdb (Debian: libopenvdb-dev)" ${OCTORAY_OPENVDB_FOUND})
+if(OCTORAY_WITH_OPENVDB AND NOT OCTORAY_OPENVDB_FOUND)
+  message(FATAL_ERROR "OCTORAY_WITH_OPENVDB is on but OpenVDB (openvdb/openvdb.h, libopenvdb, Imath) was not found "
+                      "(Debian: apt install libopenvdb-dev)")
+endif()
+message(STATUS "octoray: OpenVDB .vdb output ${OCTORAY_WITH_OPENVDB}")
+
 # octoray-mpi (docs/distributed.md): on when an MPI is found, as Debian's libopenmpi-dev.
 find_package(MPI COMPONENTS CXX QUIET)
 option(OCTORAY_MPI "Build octoray-mpi, mapping over MPI ranks" ${MPI_CXX_FOUND})

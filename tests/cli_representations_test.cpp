@@ -8,6 +8,7 @@
 #include <octoray/elevation.hpp>
 #include <octoray/height_map.hpp>
 #include <octoray/io.hpp>
+#include <octoray/voxel_grid.hpp>
 
 #include <gtest/gtest.h>
 
@@ -136,6 +137,26 @@ TEST(CliRepresentations, ElevationNpyIsTheLibrarysKalmanMap) {
       ++known;
     }
   EXPECT_EQ(known, expected.cell_count());
+}
+
+// What the .vdb holds is tests/voxel_grid_vdb_test.cpp's; here: written when OpenVDB was
+// found, else refused before mapping.
+TEST(CliRepresentations, GridAsVdbOnlyWithOpenVdb) {
+  ScratchDir dir;
+  const std::set<std::string> before = files_in(dir.path());
+  const CommandResult result =
+      run_octoray({"map", kOusterGraph, "-o", dir / "map.bt", "--resolution", "0.2", "--max-range", "10", "--grid",
+                   dir / "grid.vdb", "--grid-bounds", "-5", "-4", "-1", "6", "3", "2"});
+  if (!VoxelGrid::vdb_supported()) {
+    expect_refused(result, 2, "octoray: --grid " + (dir / "grid.vdb") + ": this octoray was built without OpenVDB");
+    EXPECT_EQ(files_in(dir.path()), before);
+    return;
+  }
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("grid: " + (dir / "grid.vdb") + ": 56 x 36 x 16 voxels of 0.2 m from (-5, -4, -1) m"),
+            std::string::npos)
+      << result.out;
+  EXPECT_EQ(file_bytes(dir / "grid.vdb").substr(0, 4), std::string(" BDV"));  // OpenVDB's magic, little endian
 }
 
 TEST(CliRepresentations, BadGridOrOutputsAreOneLineAndNoFile) {

@@ -4,6 +4,7 @@
 #include "cli_checks.hpp"
 
 #include <octoray/mapper.hpp>
+#include <octoray/voxel_grid.hpp>
 
 #include <sstream>
 #include <stdexcept>
@@ -73,7 +74,11 @@ MapConfig check_before_mapping(const MapArgs& args) {
   if (!args.mls.elevation_path.empty()) check_output(args.mls.elevation_path, {".png", ".npy"}, inputs);
   if (!args.more.points_path.empty()) check_output(args.more.points_path, {".ply"}, inputs);
   if (!args.more.height_path.empty()) check_output(args.more.height_path, {".png"}, inputs);
-  if (!args.more.grid_path.empty()) check_output(args.more.grid_path, {".npy"}, inputs);
+  if (!args.more.grid_path.empty()) check_output(args.more.grid_path, {".npy", ".vdb"}, inputs);
+  if (args.more.grid_path.extension() == ".vdb" && !VoxelGrid::vdb_supported())
+    throw std::invalid_argument("--grid " + args.more.grid_path.string() +
+                                ": this octoray was built without OpenVDB (Debian: libopenvdb-dev, then configure "
+                                "again); write the grid as .npy");
   const ScanSourceOptions options = source_options(args);
   for (const auto& input : args.inputs) open_scan_source(input, options);
   return config;

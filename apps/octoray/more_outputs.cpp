@@ -61,7 +61,7 @@ void add_more_output_options(CLI::App& command, MoreOutputOptions& options) {
   command.add_option("--height-resolution", options.height_resolution_m, "Height-map cell edge in metres")
       ->check(positive_number())
       ->capture_default_str();
-  command.add_option("--grid", options.grid_path, "Also build the dense voxel grid of log-odds, here (.npy)");
+  command.add_option("--grid", options.grid_path, "Also build the dense voxel grid of log-odds, here (.npy, or .vdb when built with OpenVDB)");
   command.add_option("--grid-bounds", options.grid_bounds_m,
                      "Grid box X0 Y0 Z0 X1 Y1 Z1 in metres (default: what the scans' rays reach)")
       ->check(finite_number());
@@ -112,7 +112,8 @@ void MoreOutputs::write(std::ostream& out) {
   }
   if (grid_) {
     const VoxelGrid& grid = *grid_;
-    grid.write_npy(options_.grid_path);
+    if (options_.grid_path.extension() == ".vdb") grid.write_vdb(options_.grid_path);
+    else grid.write_npy(options_.grid_path);
     const double r = grid.resolution_m();
     const auto corner = [&](int axis) { return (int(grid.box().min[axis]) - kTreeMaxVal) * r; };
     out << "grid: " << options_.grid_path.string() << ": " << grid.shape()[0] << " x " << grid.shape()[1] << " x "

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The other map representations `octoray map` builds beside the octree in the same pass
 // over the scans: --points (point cloud map, PLY), --height (2.5D height map, PNG) and
-// --grid (dense voxel grid, .npy). As MlsOutput: options, checks before mapping, insert
+// --grid (dense voxel grid, .npy or OpenVDB's .vdb). As MlsOutput: options, checks before mapping, insert
 // per scan, write at the end.
 #pragma once
 

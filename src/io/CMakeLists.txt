@@ -19,3 +19,10 @@ target_sources(octoray PRIVATE
   text_numbers.cpp
   voxel_points.cpp
   xyz_reader.cpp)
+if(OCTORAY_WITH_OPENVDB)
+  target_sources(octoray PRIVATE vdb_file.cpp)
+  target_include_directories(octoray SYSTEM PRIVATE ${OCTORAY_OPENVDB_INCLUDE_DIR})
+  target_link_libraries(octoray PRIVATE ${OCTORAY_OPENVDB_LIBRARY} Imath::Imath)
+else()
+  target_sources(octoray PRIVATE vdb_unavailable.cpp)
+endif()
