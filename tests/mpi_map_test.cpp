@@ -189,6 +189,11 @@ TEST(MpiMapErrors, MlsIsRefused) {
   const CommandResult mls = run_mpi(2, {ouster_scans(), "-o", dir / "out.bt", "--mls", dir / "out.mls"});
   EXPECT_EQ(mls.exit_code, 2);
   EXPECT_EQ(mls.err.rfind("octoray: rank 0: --mls: not distributed", 0), 0u) << mls.err;
+  for (const char* option : {"--elevation", "--extended"}) {
+    const CommandResult surface = run_mpi(2, {ouster_scans(), "-o", dir / "out.bt", option, dir / "out.png"});
+    EXPECT_EQ(surface.exit_code, 2);
+    EXPECT_EQ(surface.err.rfind("octoray: rank 0: " + std::string(option) + ": not distributed", 0), 0u) << surface.err;
+  }
   EXPECT_TRUE(files_in(dir.path()).empty());
 }
 
