@@ -2,6 +2,7 @@
 #include "mls_output.hpp"
 
 #include "cli_checks.hpp"
+#include "output_text.hpp"
 
 #include "core/clock.hpp"
 
@@ -9,28 +10,9 @@
 #include <octoray/mls_io.hpp>
 
 #include <array>
-#include <cstdio>
 #include <ostream>
-#include <sstream>
 
 namespace octoray::cli {
-
-namespace {
-
-std::string number(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
-/// Seconds to two decimals, whatever the stream's format.
-std::string seconds(double s) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.2f s", s);
-  return text;
-}
-
-}  // namespace
 
 void add_mls_output_options(CLI::App& command, MlsOutputOptions& options) {
   command.add_option("--mls", options.path, "Also build a multi-level surface map and write it here (.mls)");
@@ -93,7 +75,7 @@ void MlsOutput::write(std::ostream& out) {
     map_->for_each_cell(
         [&](CellIndex c, std::span<const Patch>) { ++counts[std::size_t(extended_cell(*map_, c).cell_class)]; });
     out << "extended: " << options_.extended_path.string() << ": " << counts[1] << " cells seen from above, "
-        << counts[2] << " vertical, " << counts[3] << " gap (robot height " << number(config_.robot_height_m)
+        << counts[2] << " vertical, " << counts[3] << " gap (robot height " << number_text(config_.robot_height_m)
         << " m), from the MLS map\n";
   }
   if (elevation_) {
@@ -102,14 +84,14 @@ void MlsOutput::write(std::ostream& out) {
     if (npy) write_elevation_npy(map, options_.elevation_path);
     else write_elevation_png(map, options_.elevation_path);
     out << "elevation: " << options_.elevation_path.string() << ": " << map.cell_count() << " cells of "
-        << number(map.resolution_m()) << " m, ";
+        << number_text(map.resolution_m()) << " m, ";
     if (npy) {
       const auto bounds = *map.cell_bounds();
       out << int64_t{bounds.second.x} - bounds.first.x + 1 << " x " << int64_t{bounds.second.y} - bounds.first.y + 1
-          << " x 2 (mean, variance) from (" << number(bounds.first.x * map.resolution_m()) << ", "
-          << number(bounds.first.y * map.resolution_m()) << ") m, ";
+          << " x 2 (mean, variance) from (" << number_text(bounds.first.x * map.resolution_m()) << ", "
+          << number_text(bounds.first.y * map.resolution_m()) << ") m, ";
     }
-    out << map.memory_bytes() / 1e6 << " MB, insert " << seconds(elevation_s_ + measure_s_) << "\n";
+    out << megabytes_text(map.memory_bytes()) << ", insert " << seconds_text(elevation_s_ + measure_s_) << "\n";
   }
 }
 

@@ -2,24 +2,18 @@
 #include "more_outputs.hpp"
 
 #include "cli_checks.hpp"
+#include "output_text.hpp"
 
 #include "core/clock.hpp"
 
 #include <octoray/io.hpp>
 
-#include <cstdio>
 #include <ostream>
 #include <sstream>
 
 namespace octoray::cli {
 
 namespace {
-
-std::string number(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
 
 KeyBox given_bounds(const std::array<double, 6>& b, double resolution_m) {
   std::ostringstream where;
@@ -29,24 +23,12 @@ KeyBox given_bounds(const std::array<double, 6>& b, double resolution_m) {
     if (b[axis] > b[axis + 3]) throw std::invalid_argument(where.str() + ": min above max on " + "xyz"[axis]);
     const auto low = coord_to_key(b[axis], 1.0 / resolution_m), high = coord_to_key(b[axis + 3], 1.0 / resolution_m);
     if (!low || !high)
-      throw std::invalid_argument(where.str() + ": outside the key range (+-" + number(resolution_m * kTreeMaxVal) +
+      throw std::invalid_argument(where.str() + ": outside the key range (+-" + number_text(resolution_m * kTreeMaxVal) +
                                   " m at this resolution)");
     (axis == 0 ? box.min.x : axis == 1 ? box.min.y : box.min.z) = *low;
     (axis == 0 ? box.max.x : axis == 1 ? box.max.y : box.max.z) = *high;
   }
   return box;
-}
-
-/// Megabytes to one decimal, whatever the stream's format.
-std::string mb(std::size_t bytes) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.1f MB", double(bytes) / 1e6);
-  return text;
-}
-std::string seconds(double s) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.2f s", s);
-  return text;
 }
 
 }  // namespace
@@ -101,13 +83,13 @@ void MoreOutputs::write(std::ostream& out) {
   if (points_) {
     points_->write_ply(options_.points_path);
     out << "points: " << options_.points_path.string() << ": " << points_->point_count() << " points, "
-        << mb(points_->memory_bytes()) << " in memory (+" << mb(points_->spool_bytes())
-        << " spooled to disk), insert " << seconds(points_s_) << "\n";
+        << megabytes_text(points_->memory_bytes()) << " in memory (+" << megabytes_text(points_->spool_bytes())
+        << " spooled to disk), insert " << seconds_text(points_s_) << "\n";
   }
   if (height_) {
     write_height_png(*height_, options_.height_path);
     out << "height: " << options_.height_path.string() << ": " << height_->cell_count() << " cells of "
-        << number(height_->resolution_m()) << " m, " << mb(height_->memory_bytes()) << ", insert " << seconds(height_s_)
+        << number_text(height_->resolution_m()) << " m, " << megabytes_text(height_->memory_bytes()) << ", insert " << seconds_text(height_s_)
         << "\n";
   }
   if (grid_) {
@@ -117,8 +99,8 @@ void MoreOutputs::write(std::ostream& out) {
     const double r = grid.resolution_m();
     const auto corner = [&](int axis) { return (int(grid.box().min[axis]) - kTreeMaxVal) * r; };
     out << "grid: " << options_.grid_path.string() << ": " << grid.shape()[0] << " x " << grid.shape()[1] << " x "
-        << grid.shape()[2] << " voxels of " << number(r) << " m from (" << number(corner(0)) << ", "
-        << number(corner(1)) << ", " << number(corner(2)) << ") m, " << mb(grid.memory_bytes())
+        << grid.shape()[2] << " voxels of " << number_text(r) << " m from (" << number_text(corner(0)) << ", "
+        << number_text(corner(1)) << ", " << number_text(corner(2)) << ") m, " << megabytes_text(grid.memory_bytes())
         << ", updated in the octree's merge\n";
   }
 }
