@@ -32,7 +32,8 @@ if(OCTORAY_OPENVDB_INCLUDE_DIR AND OCTORAY_OPENVDB_LIBRARY AND TARGET Imath::Ima
 else()
   set(OCTORAY_OPENVDB_FOUND OFF)
 endif()
-option(OCTORAY_WITH_OPENVDB "Write the dense voxel grid as OpenVDB .vdb (Debian: libopenvdb-dev)" ${OCTORAY_OPENVDB_FOUND})
+option(OCTORAY_WITH_OPENVDB "Write the dense voxel grid as OpenVDB .vdb (Debian: libopenvdb-dev)"
+       ${OCTORAY_OPENVDB_FOUND})
 if(OCTORAY_WITH_OPENVDB AND NOT OCTORAY_OPENVDB_FOUND)
   message(FATAL_ERROR "OCTORAY_WITH_OPENVDB is on but OpenVDB (openvdb/openvdb.h, libopenvdb, Imath) was not found "
                       "(Debian: apt install libopenvdb-dev)")

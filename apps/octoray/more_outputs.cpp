@@ -23,8 +23,8 @@ KeyBox given_bounds(const std::array<double, 6>& b, double resolution_m) {
     if (b[axis] > b[axis + 3]) throw std::invalid_argument(where.str() + ": min above max on " + "xyz"[axis]);
     const auto low = coord_to_key(b[axis], 1.0 / resolution_m), high = coord_to_key(b[axis + 3], 1.0 / resolution_m);
     if (!low || !high)
-      throw std::invalid_argument(where.str() + ": outside the key range (+-" + number_text(resolution_m * kTreeMaxVal) +
-                                  " m at this resolution)");
+      throw std::invalid_argument(where.str() + ": outside the key range (+-" +
+                                  number_text(resolution_m * kTreeMaxVal) + " m at this resolution)");
     (axis == 0 ? box.min.x : axis == 1 ? box.min.y : box.min.z) = *low;
     (axis == 0 ? box.max.x : axis == 1 ? box.max.y : box.max.z) = *high;
   }
@@ -43,7 +43,8 @@ void add_more_output_options(CLI::App& command, MoreOutputOptions& options) {
   command.add_option("--height-resolution", options.height_resolution_m, "Height-map cell edge in metres")
       ->check(positive_number())
       ->capture_default_str();
-  command.add_option("--grid", options.grid_path, "Also build the dense voxel grid of log-odds, here (.npy, or .vdb when built with OpenVDB)");
+  command.add_option("--grid", options.grid_path,
+                     "Also build the dense voxel grid of log-odds, here (.npy, or .vdb when built with OpenVDB)");
   command.add_option("--grid-bounds", options.grid_bounds_m,
                      "Grid box X0 Y0 Z0 X1 Y1 Z1 in metres (default: what the scans' rays reach)")
       ->check(finite_number());
@@ -89,8 +90,8 @@ void MoreOutputs::write(std::ostream& out) {
   if (height_) {
     write_height_png(*height_, options_.height_path);
     out << "height: " << options_.height_path.string() << ": " << height_->cell_count() << " cells of "
-        << number_text(height_->resolution_m()) << " m, " << megabytes_text(height_->memory_bytes()) << ", insert " << seconds_text(height_s_)
-        << "\n";
+        << number_text(height_->resolution_m()) << " m, " << megabytes_text(height_->memory_bytes()) << ", insert "
+        << seconds_text(height_s_) << "\n";
   }
   if (grid_) {
     const VoxelGrid& grid = *grid_;

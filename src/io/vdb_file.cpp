@@ -30,7 +30,8 @@ void VoxelGrid::write_vdb(const std::filesystem::path& path) const {
   for (std::size_t x = 0; x < shape_[0]; ++x)
     for (std::size_t y = 0; y < shape_[1]; ++y)
       for (std::size_t z = 0; z < shape_[2]; ++z, ++at)
-        if (!std::isnan(values_[at])) voxels.setValue(openvdb::Coord(x0 + int(x), y0 + int(y), z0 + int(z)), values_[at]);
+        if (!std::isnan(values_[at]))
+          voxels.setValue(openvdb::Coord(x0 + int(x), y0 + int(y), z0 + int(z)), values_[at]);
   detail::write_atomically(path, [&](std::ostream& out) {
     try {
       openvdb::io::Stream(out).write(openvdb::GridCPtrVec{grid});
