@@ -59,7 +59,11 @@ std::string escape_bytes(std::string_view bytes) {
 
 std::string quote_token(std::string_view token) {
   constexpr std::size_t kMaxChars = 40;
-  return "'" + escape_bytes(token.substr(0, kMaxChars)) + (token.size() > kMaxChars ? "...'" : "'");
+  // Appended, not `"'" + ...`: GCC 12 warns (-Wrestrict) about a copy that cannot happen there.
+  std::string quoted = "'";
+  quoted += escape_bytes(token.substr(0, kMaxChars));
+  quoted += token.size() > kMaxChars ? "...'" : "'";
+  return quoted;
 }
 
 }  // namespace octoray::detail
