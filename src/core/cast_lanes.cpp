@@ -8,6 +8,7 @@
 #include "core/cast_lanes.hpp"
 
 #include "core/cast_walk.hpp"
+#include "core/lane_step.hpp"
 #include "core/ray_lanes.hpp"
 
 #include <immintrin.h>
@@ -245,7 +246,6 @@ struct GridLanes {
   load_lanes(v, state);
   GridLanes grid_v;
   set_grid_lanes(grid_v, grid.layout());
-  const __m256d all_ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
   const __m256i zero = _mm256_setzero_si256();
   const __m256i x_field = _mm256_set1_epi64x(0xFFFF), y_field = _mm256_set1_epi64x(0xFFFF0000);
   const __m256i z_field = _mm256_set1_epi64x(0xFFFF00000000);
@@ -255,29 +255,18 @@ struct GridLanes {
   alignas(32) uint64_t keys[kLanes];
 
   while (!_mm256_testz_si256(v.active, v.active)) {
-    // CastWalk::advance: x when t_x < t_y && t_x < t_z, else y when t_y < t_z, else z; the
-    // t entered is then the least of the three.
-    const __m256d x_lt_y = _mm256_cmp_pd(v.t_x, v.t_y, _CMP_LT_OQ);
-    const __m256d x_lt_z = _mm256_cmp_pd(v.t_x, v.t_z, _CMP_LT_OQ);
-    const __m256d y_lt_z = _mm256_cmp_pd(v.t_y, v.t_z, _CMP_LT_OQ);
-    const __m256d on_x = _mm256_and_pd(x_lt_y, x_lt_z);
-    const __m256d on_y = _mm256_andnot_pd(x_lt_y, y_lt_z);
-    const __m256d on_z = _mm256_andnot_pd(_mm256_or_pd(on_x, on_y), all_ones);
+    // CastWalk::advance: the t entered is the least of the three, that of the chosen axis;
+    // the key range's edge is tested on that axis before the step.
+    LaneAxes axes;
+    choose_axes(axes, v.t_x, v.t_y, v.t_z);
     const __m256d entered_t = _mm256_min_pd(_mm256_min_pd(v.t_x, v.t_y), v.t_z);
-    const __m256i axis_field = _mm256_or_si256(
-        _mm256_or_si256(_mm256_and_si256(_mm256_castpd_si256(on_x), x_field), _mm256_and_si256(_mm256_castpd_si256(on_y), y_field)),
-        _mm256_and_si256(_mm256_castpd_si256(on_z), z_field));
+    const __m256i axis_field = _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(_mm256_castpd_si256(axes.on_x), x_field),
+                                                               _mm256_and_si256(_mm256_castpd_si256(axes.on_y), y_field)),
+                                               _mm256_and_si256(_mm256_castpd_si256(axes.on_z), z_field));
     const __m256i at_edge = _mm256_andnot_si256(
         _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_cmpeq_epi16(v.key, v.edge), axis_field), zero), v.active);
     const __m256i key_before = v.key;
-    // Adding +0.0 leaves the other axes' t as they are (t is never NaN).
-    v.t_x = _mm256_add_pd(v.t_x, _mm256_and_pd(on_x, v.d_x));
-    v.t_y = _mm256_add_pd(v.t_y, _mm256_and_pd(on_y, v.d_y));
-    v.t_z = _mm256_add_pd(v.t_z, _mm256_and_pd(on_z, v.d_z));
-    const __m256i step = _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(_mm256_castpd_si256(on_x), v.s_x),
-                                                         _mm256_and_si256(_mm256_castpd_si256(on_y), v.s_y)),
-                                         _mm256_and_si256(_mm256_castpd_si256(on_z), v.s_z));
-    v.key = _mm256_add_epi16(v.key, step);
+    take_step(v, axes);
 
     const __m256i voxel_class = gather_classes(grid_v, v.key, v.active);
     const __m256i beyond = _mm256_and_si256(_mm256_castpd_si256(_mm256_cmp_pd(entered_t, v.surely_in_range_t, _CMP_GT_OQ)), v.active);

@@ -7,6 +7,7 @@
 // point; points, rays, drops and steps are counted as in trace_points.
 #include "core/ray_lanes.hpp"
 
+#include "core/lane_step.hpp"
 #include "core/trace_points.hpp"
 
 #include <immintrin.h>
@@ -130,25 +131,13 @@ struct Lanes {
   for (int lane = 0; lane < kLanes; ++lane) feed.load(state, lane, cursors[lane]);
   Lanes v;
   load_lanes(v, state);
-  const __m256d all_ones = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
   alignas(32) uint64_t keys[kLanes];
 
   while (!_mm256_testz_si256(v.active, v.active)) {
-    // walk_ray's step: x when t_x < t_y && t_x < t_z, else y when !(t_x < t_y) && t_y < t_z, else z.
-    const __m256d x_lt_y = _mm256_cmp_pd(v.t_x, v.t_y, _CMP_LT_OQ);
-    const __m256d x_lt_z = _mm256_cmp_pd(v.t_x, v.t_z, _CMP_LT_OQ);
-    const __m256d y_lt_z = _mm256_cmp_pd(v.t_y, v.t_z, _CMP_LT_OQ);
-    const __m256d on_x = _mm256_and_pd(x_lt_y, x_lt_z);
-    const __m256d on_y = _mm256_andnot_pd(x_lt_y, y_lt_z);
-    const __m256d on_z = _mm256_andnot_pd(_mm256_or_pd(on_x, on_y), all_ones);
-    // Adding +0.0 leaves the other axes' t as they are (t is never NaN).
-    v.t_x = _mm256_add_pd(v.t_x, _mm256_and_pd(on_x, v.d_x));
-    v.t_y = _mm256_add_pd(v.t_y, _mm256_and_pd(on_y, v.d_y));
-    v.t_z = _mm256_add_pd(v.t_z, _mm256_and_pd(on_z, v.d_z));
-    const __m256i step_x = _mm256_and_si256(_mm256_castpd_si256(on_x), v.s_x);
-    const __m256i step_y = _mm256_and_si256(_mm256_castpd_si256(on_y), v.s_y);
-    const __m256i step_z = _mm256_and_si256(_mm256_castpd_si256(on_z), v.s_z);
-    v.key = _mm256_add_epi16(v.key, _mm256_or_si256(_mm256_or_si256(step_x, step_y), step_z));
+    // walk_ray's step.
+    LaneAxes axes;
+    choose_axes(axes, v.t_x, v.t_y, v.t_z);
+    take_step(v, axes);
 
     const __m256i at_target = _mm256_cmpeq_epi64(v.key, v.target);
     const __m256d t_min = _mm256_min_pd(_mm256_min_pd(v.t_x, v.t_y), v.t_z);
