@@ -3,19 +3,16 @@
 // octree, the same whatever the stream's format flags.
 #pragma once
 
+#include "core/value_checks.hpp"
+
 #include <cstddef>
 #include <cstdio>
-#include <sstream>
 #include <string>
 
 namespace octoray::cli {
 
 /// As `std::ostream << value` with default flags: "0.2", "-30.2", "1e+03".
-inline std::string number_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
+using detail::number_text;
 
 /// Seconds to two decimals: "0.02 s".
 inline std::string seconds_text(double seconds) {
