@@ -101,11 +101,7 @@ std::size_t HeightMap::memory_bytes() const {
 
 std::optional<std::pair<CellIndex, CellIndex>> HeightMap::cell_bounds() const {
   std::optional<std::pair<CellIndex, CellIndex>> bounds;
-  for_each_cell([&](CellIndex c, const HeightCell&) {
-    if (!bounds) bounds.emplace(c, c);
-    bounds->first = CellIndex{std::min(bounds->first.x, c.x), std::min(bounds->first.y, c.y)};
-    bounds->second = CellIndex{std::max(bounds->second.x, c.x), std::max(bounds->second.y, c.y)};
-  });
+  for_each_cell([&](CellIndex c, const HeightCell&) { detail::widen_cell_bounds(bounds, c); });
   return bounds;
 }
 

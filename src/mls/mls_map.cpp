@@ -144,14 +144,7 @@ std::size_t MlsMap::memory_bytes() const {
 
 std::optional<std::pair<CellIndex, CellIndex>> MlsMap::cell_bounds() const {
   std::optional<std::pair<CellIndex, CellIndex>> bounds;
-  for_each_cell([&](CellIndex cell, std::span<const Patch>) {
-    if (!bounds) {
-      bounds.emplace(cell, cell);
-      return;
-    }
-    bounds->first = {std::min(bounds->first.x, cell.x), std::min(bounds->first.y, cell.y)};
-    bounds->second = {std::max(bounds->second.x, cell.x), std::max(bounds->second.y, cell.y)};
-  });
+  for_each_cell([&](CellIndex cell, std::span<const Patch>) { detail::widen_cell_bounds(bounds, cell); });
   return bounds;
 }
 

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace octoray::detail {
@@ -41,6 +43,17 @@ inline CellIndex cell_from(TileKey key, uint32_t local) {
 inline int32_t cell_coordinate(double coordinate_m, double inverse_resolution) {
   const double scaled = std::floor(coordinate_m * inverse_resolution);
   return static_cast<int32_t>(std::clamp(scaled, -2147483648.0, 2147483647.0));
+}
+
+/// Widens `bounds` (the smallest and largest cell seen so far, none yet when empty) to
+/// take in `cell`: what each map's cell_bounds() folds over its cells.
+inline void widen_cell_bounds(std::optional<std::pair<CellIndex, CellIndex>>& bounds, CellIndex cell) {
+  if (!bounds) {
+    bounds.emplace(cell, cell);
+    return;
+  }
+  bounds->first = CellIndex{std::min(bounds->first.x, cell.x), std::min(bounds->first.y, cell.y)};
+  bounds->second = CellIndex{std::max(bounds->second.x, cell.x), std::max(bounds->second.y, cell.y)};
 }
 
 /// Tiles of type T by key; iteration order is made deterministic by sorted_keys().
