@@ -30,6 +30,7 @@ void fuse(ElevationCell& cell, const Measurement& m) {
 namespace detail {
 struct ElevationGrid {
   TileMap<ElevationTile> tiles;
+  CellGroups groups;  ///< the last insert's, kept for its buffers (as MlsGrid's)
 };
 }  // namespace detail
 
@@ -51,7 +52,8 @@ void ElevationMap::insert(std::span<const Measurement> measurements, MlsBackend 
     }
     return;
   }
-  const detail::CellGroups groups = detail::group_by_tile(measurements, inverse);
+  detail::CellGroups& groups = grid_->groups;
+  detail::group_by_tile(measurements, inverse, groups);
   std::vector<ElevationTile*> tiles;
   for (const detail::TileKey key : groups.tile_keys) tiles.push_back(&grid_->tiles.get_or_create(key));
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1), [&](const auto& range) {
