@@ -3,6 +3,8 @@
 #include "support/octomap_oracle.hpp"
 #include "support/scratch_dir.hpp"
 
+#include "io/octomath_pose.hpp"
+
 #include <octoray/io.hpp>
 
 #include <gtest/gtest.h>
@@ -14,6 +16,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <sstream>
 
 namespace octoray {
@@ -89,6 +92,44 @@ TEST(GraphReader, StreamsOusterScansLikeGraph2tree) {
   const std::string path = ouster("scans.graph");
   EXPECT_EQ(open_scan_source(path)->size_hint(), std::optional<std::size_t>(3));
   expect_same_scans(read_all(path), test::load_graph_as_graph2tree(path));
+}
+
+// The reader's inlined pose against liboctomath's own Pose6D::transform, bit for bit, on
+// poses and points no real log has: signed zeros, NaN, infinities, denormals, huge values,
+// and quaternions that are not normalised.
+TEST(GraphReader, InlinedPoseEqualsOctomathBitForBit) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float denormal = std::numeric_limits<float>::denorm_min();
+  const std::vector<float> specials = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, nan, inf, -inf, denormal, -denormal,
+                                       1e30f, -3e38f, 1e-30f, 0.1f, 12345.678f};
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> angle(-3.2f, 3.2f), coordinate(-100.0f, 100.0f);
+  std::uniform_int_distribution<std::size_t> special(0, specials.size() - 1);
+
+  std::vector<octomath::Pose6D> poses = {
+      octomath::Pose6D(), octomath::Pose6D(octomath::Vector3(1, -2, 3), octomath::Quaternion(0.0f, 0.0f, 0.0f, 0.0f)),
+      octomath::Pose6D(octomath::Vector3(-0.0f, nan, inf), octomath::Quaternion(2.0f, -1.0f, 0.5f, 3.0f)),
+      octomath::Pose6D(octomath::Vector3(0, 0, 0), octomath::Quaternion(-0.0f, 1.0f, -0.0f, 0.0f))};
+  for (int i = 0; i < 200; ++i)
+    poses.emplace_back(coordinate(random), coordinate(random), coordinate(random), angle(random), angle(random),
+                       angle(random));
+
+  std::size_t compared = 0;
+  for (const octomath::Pose6D& pose : poses) {
+    const detail::OctomathPose inlined(pose);
+    for (int i = 0; i < 300; ++i) {
+      const bool hostile = i % 3 == 0;
+      const Eigen::Vector3f p = hostile ? Eigen::Vector3f(specials[special(random)], specials[special(random)],
+                                                          specials[special(random)])
+                                        : Eigen::Vector3f(coordinate(random), coordinate(random), coordinate(random));
+      const octomath::Vector3 expected = pose.transform(octomath::Vector3(p.x(), p.y(), p.z()));
+      ASSERT_EQ(bits(inlined.transform(p)), bits(Eigen::Vector3f(expected.x(), expected.y(), expected.z())))
+          << "pose " << pose << ", point " << p.transpose();
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, poses.size() * 300);
 }
 
 TEST(GraphReader, StreamsSphericalScanLikeGraph2tree) {

@@ -89,7 +89,10 @@ void GraphNodeReader::read_points(std::uint32_t point_count, const std::string& 
     file_.read(buffer_.data(), buffer_.size(), "points of " + node);
     for (std::uint64_t i = 0; i < count; ++i) {
       const unsigned char* record = buffer_.data() + i * kPointBytes;
-      expect_tag(record, 3, chunk_offset + i * kPointBytes, node + " point " + std::to_string(first + i));
+      // The message is only built for a bad tag: building it for every point cost as much
+      // as decoding the point.
+      if (int32_at(record) != 3)
+        expect_tag(record, 3, chunk_offset + i * kPointBytes, node + " point " + std::to_string(first + i));
       points.emplace_back(static_cast<float>(double_at(record + 4)), static_cast<float>(double_at(record + 12)),
                           static_cast<float>(double_at(record + 20)));
     }

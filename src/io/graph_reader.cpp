@@ -2,6 +2,7 @@
 // The .graph scan source: each node's points posed as graph2tree poses them, with
 // octomath's own Pose6D, so the floats equal graph2tree's bit for bit.
 #include "io/graph_nodes.hpp"
+#include "io/octomath_pose.hpp"
 #include "io/scan_readers.hpp"
 
 namespace octoray::detail {
@@ -19,10 +20,8 @@ class GraphSource final : public ScanSource {
     Scan scan;
     scan.points_world = std::move(node->points_sensor);
     // graph2tree: Pointcloud::transform(pose) is this loop over Pose6D::transform.
-    for (Eigen::Vector3f& p : scan.points_world) {
-      const octomath::Vector3 p_world = T_world_sensor.transform(octomath::Vector3(p.x(), p.y(), p.z()));
-      p = Eigen::Vector3f(p_world.x(), p_world.y(), p_world.z());
-    }
+    const OctomathPose pose(T_world_sensor);
+    for (Eigen::Vector3f& p : scan.points_world) p = pose.transform(p);
     // graph2tree takes the origin through this float round trip, not trans() itself.
     const octomath::Vector3 origin =
         T_world_sensor.transform(T_world_sensor.inv().transform(T_world_sensor.trans()));
