@@ -147,7 +147,7 @@ TEST(CliRepresentations, GridAsVdbOnlyWithOpenVdb) {
   const CommandResult result =
       run_octoray({"map", kOusterGraph, "-o", dir / "map.bt", "--resolution", "0.2", "--max-range", "10", "--grid",
                    dir / "grid.vdb", "--grid-bounds", "-5", "-4", "-1", "6", "3", "2"});
-  if (!VoxelGrid::vdb_supported()) {
+  if (!VoxelGrid::vdb_unavailable().empty()) {
     expect_refused(result, 2, "octoray: --grid " + (dir / "grid.vdb") + ": this octoray was built without OpenVDB");
     EXPECT_EQ(files_in(dir.path()), before);
     return;
@@ -157,6 +157,22 @@ TEST(CliRepresentations, GridAsVdbOnlyWithOpenVdb) {
             std::string::npos)
       << result.out;
   EXPECT_EQ(file_bytes(dir / "grid.vdb").substr(0, 4), std::string(" BDV"));  // OpenVDB's magic, little endian
+}
+
+// OpenVDB is a module loaded for the first .vdb: one that cannot be loaded refuses the
+// .vdb before mapping, naming the module, as a build without OpenVDB does.
+TEST(CliRepresentations, GridAsVdbWithoutItsModuleIsRefused) {
+  if (!VoxelGrid::vdb_unavailable().empty()) GTEST_SKIP() << "built without OpenVDB";
+  ScratchDir dir;
+  const std::set<std::string> before = files_in(dir.path());
+  const std::string missing = dir / "no-such-module.so";
+  setenv("OCTORAY_VDB_MODULE", missing.c_str(), 1);
+  const CommandResult result = run_octoray({"map", kOusterGraph, "-o", dir / "map.bt", "--resolution", "0.2",
+                                            "--grid", dir / "grid.vdb", "--grid-bounds", "-5", "-4", "-1", "6", "3", "2"});
+  unsetenv("OCTORAY_VDB_MODULE");
+  expect_refused(result, 2,
+                 "octoray: --grid " + (dir / "grid.vdb") + ": the OpenVDB writer module could not be loaded (" + missing);
+  EXPECT_EQ(files_in(dir.path()), before);
 }
 
 TEST(CliRepresentations, BadGridOrOutputsAreOneLineAndNoFile) {

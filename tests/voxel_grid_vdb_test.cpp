@@ -30,7 +30,7 @@ openvdb::FloatGrid::Ptr read_log_odds(const std::filesystem::path& path) {
 }
 
 TEST(VoxelGridVdb, ReadBackWithOpenVdbGivesTheGridsValues) {
-  ASSERT_TRUE(VoxelGrid::vdb_supported());
+  ASSERT_EQ(VoxelGrid::vdb_unavailable(), "");
   MapConfig config;
   config.resolution_m = 0.2;
   config.max_range_m = 10.0;

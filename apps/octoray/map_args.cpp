@@ -75,10 +75,9 @@ MapConfig check_before_mapping(const MapArgs& args) {
   if (!args.more.points_path.empty()) check_output(args.more.points_path, {".ply"}, inputs);
   if (!args.more.height_path.empty()) check_output(args.more.height_path, {".png"}, inputs);
   if (!args.more.grid_path.empty()) check_output(args.more.grid_path, {".npy", ".vdb"}, inputs);
-  if (args.more.grid_path.extension() == ".vdb" && !VoxelGrid::vdb_supported())
-    throw std::invalid_argument("--grid " + args.more.grid_path.string() +
-                                ": this octoray was built without OpenVDB (Debian: libopenvdb-dev, then configure "
-                                "again); write the grid as .npy");
+  if (args.more.grid_path.extension() == ".vdb")
+    if (const std::string problem = VoxelGrid::vdb_unavailable(); !problem.empty())
+      throw std::invalid_argument("--grid " + args.more.grid_path.string() + ": " + problem);
   const ScanSourceOptions options = source_options(args);
   for (const auto& input : args.inputs) open_scan_source(input, options);
   return config;

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <string>
 #include <span>
 #include <vector>
 
@@ -53,15 +54,17 @@ class VoxelGrid {
   /// @brief Writes values() as a numpy .npy (version 1.0, little-endian float32, shape
   /// (nx, ny, nz), NaN unknown) through a temporary; throws IoError naming `path`.
   void write_npy(const std::filesystem::path& path) const;
-  /// @brief Whether this build writes .vdb: OpenVDB was found when it was configured.
-  static bool vdb_supported();
+  /// @brief Why this process cannot write .vdb, or empty when it can: OpenVDB was found when
+  /// octoray was configured and its writer module (liboctoray_vdb.so, loaded on first use;
+  /// the environment variable OCTORAY_VDB_MODULE names another) loads.
+  static std::string vdb_unavailable();
   /// @brief Writes the grid as an OpenVDB FloatGrid named "log_odds": each known voxel an
   /// active voxel holding its log-odds, unknown voxels inactive at the background 0 (the
   /// log-odds of probability 0.5). A voxel's index coordinate is its key minus 32768 on
   /// each axis (floor(coordinate / resolution)), and the grid's linear transform (voxel
   /// size resolution_m, translated by half a voxel) maps it to the voxel's centre, the
   /// octree's key_to_coord. Through a temporary; throws IoError naming `path`, also when
-  /// !vdb_supported().
+  /// vdb_unavailable() is not empty.
   void write_vdb(const std::filesystem::path& path) const;
 
  private:

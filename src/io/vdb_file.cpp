@@ -1,43 +1,75 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The dense voxel grid as OpenVDB's .vdb, for the tools that read it (vdb_view, Houdini,
-// Blender). Built only when OpenVDB is found; OpenVDB's types stay in this file.
+// VoxelGrid::write_vdb of a build with OpenVDB: loads the writer module (vdb_module.hpp)
+// on the first call and hands it the grid. Where the module is: $OCTORAY_VDB_MODULE, else
+// the build tree's, else the installed one.
 #include "io/atomic_file.hpp"
+#include "io/vdb_module.hpp"
 
 #include <octoray/io.hpp>
 #include <octoray/voxel_grid.hpp>
 
-#include <openvdb/io/Stream.h>
-#include <openvdb/openvdb.h>
+#include <dlfcn.h>
 
-#include <cmath>
-#include <exception>
-#include <ostream>
+#include <cstdlib>
+#include <string>
+#include <vector>
 
 namespace octoray {
 
-bool VoxelGrid::vdb_supported() { return true; }
+namespace {
+
+struct LoadedModule {
+  detail::WriteVdbFunction write = nullptr;
+  std::string failure;  // why it could not be loaded, per place tried
+};
+
+LoadedModule load_module() {
+  std::vector<std::string> places;
+  if (const char* chosen = std::getenv("OCTORAY_VDB_MODULE"); chosen != nullptr && *chosen != '\0')
+    places.emplace_back(chosen);
+  else
+    places = {OCTORAY_VDB_MODULE_BUILD_PATH, OCTORAY_VDB_MODULE_INSTALL_PATH};
+  LoadedModule module;
+  for (const std::string& place : places) {
+    void* handle = dlopen(place.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      module.failure += std::string(module.failure.empty() ? "" : "; ") + dlerror();
+      continue;
+    }
+    // Kept loaded for the process: OpenVDB registers its types once.
+    module.write = reinterpret_cast<detail::WriteVdbFunction>(dlsym(handle, detail::kWriteVdbSymbol));
+    if (module.write != nullptr) return module;
+    module.failure += (module.failure.empty() ? "" : "; ") + place + " has no " + detail::kWriteVdbSymbol;
+    dlclose(handle);
+  }
+  return module;
+}
+
+const LoadedModule& vdb_module() {
+  static const LoadedModule module = load_module();
+  return module;
+}
+
+}  // namespace
+
+std::string VoxelGrid::vdb_unavailable() {
+  const LoadedModule& module = vdb_module();
+  if (module.write != nullptr) return {};
+  return "the OpenVDB writer module could not be loaded (" + module.failure +
+         "); set OCTORAY_VDB_MODULE to liboctoray_vdb.so, or write the grid as .npy";
+}
 
 void VoxelGrid::write_vdb(const std::filesystem::path& path) const {
-  openvdb::initialize();  // registers the grid types; later calls return at once
-  const openvdb::FloatGrid::Ptr grid = openvdb::FloatGrid::create(0.0f);
-  grid->setName("log_odds");
-  const openvdb::math::Transform::Ptr transform = openvdb::math::Transform::createLinearTransform(resolution_m_);
-  transform->postTranslate(openvdb::Vec3d(0.5 * resolution_m_));
-  grid->setTransform(transform);
-  openvdb::FloatGrid::Accessor voxels = grid->getAccessor();
-  const int x0 = int(box_.min.x) - kTreeMaxVal, y0 = int(box_.min.y) - kTreeMaxVal, z0 = int(box_.min.z) - kTreeMaxVal;
-  std::size_t at = 0;
-  for (std::size_t x = 0; x < shape_[0]; ++x)
-    for (std::size_t y = 0; y < shape_[1]; ++y)
-      for (std::size_t z = 0; z < shape_[2]; ++z, ++at)
-        if (!std::isnan(values_[at]))
-          voxels.setValue(openvdb::Coord(x0 + int(x), y0 + int(y), z0 + int(z)), values_[at]);
+  const LoadedModule& module = vdb_module();
+  if (module.write == nullptr) throw IoError(path.string() + ": " + vdb_unavailable());
+  const detail::VdbGridView view{resolution_m_,
+                                 {int(box_.min.x) - kTreeMaxVal, int(box_.min.y) - kTreeMaxVal,
+                                  int(box_.min.z) - kTreeMaxVal},
+                                 shape_,
+                                 values_.data()};
   detail::write_atomically(path, [&](std::ostream& out) {
-    try {
-      openvdb::io::Stream(out).write(openvdb::GridCPtrVec{grid});
-    } catch (const openvdb::Exception& error) {
-      throw IoError(path.string() + ": OpenVDB: " + error.what());
-    }
+    std::string error;
+    if (!module.write(view, out, error)) throw IoError(path.string() + ": " + error);
   });
 }
 

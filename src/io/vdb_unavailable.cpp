@@ -5,11 +5,13 @@
 
 namespace octoray {
 
-bool VoxelGrid::vdb_supported() { return false; }
+std::string VoxelGrid::vdb_unavailable() {
+  return "this octoray was built without OpenVDB (Debian: libopenvdb-dev, then configure again); write the grid as "
+         ".npy";
+}
 
 void VoxelGrid::write_vdb(const std::filesystem::path& path) const {
-  throw IoError(path.string() + ": this octoray was built without OpenVDB (Debian: libopenvdb-dev, then configure "
-                "again); write the grid as .npy");
+  throw IoError(path.string() + ": " + vdb_unavailable());
 }
 
 }  // namespace octoray
