@@ -3,8 +3,9 @@
 // `octoray map` writes, .ot and .bt, at shard depths where the map spans few shards and
 // where free space collapses into leaves above the shard depth; a corrupt scan on one rank ends every
 // rank with one message naming the rank and the file, exit 2 and no output; a killed rank
-// ends the job (mpirun's doing, naming the rank) without output; a checkpointed job resumes
-// to the same bytes.
+// ends the job (mpirun's doing, naming the rank) without output, and through octoray-mpi's
+// launcher (--ranks) with exit 2 and a line naming the rank and the file; a checkpointed job
+// resumes to the same bytes.
 #include "support/cli_expect.hpp"
 #include "support/octomap_oracle.hpp"
 
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -24,6 +26,21 @@ namespace octoray::test {
 namespace {
 
 std::string ouster_scans() { return test_data_dir() + "/ouster-os1-128/scans.graph"; }
+
+/// The launcher's arguments before `args`: --ranks with the mpirun options run_mpi gives.
+std::vector<std::string> launcher_args(int ranks, const std::vector<std::string>& args) {
+  std::vector<std::string> command{"--ranks", std::to_string(ranks), "--mpirun-arg", "--oversubscribe",
+                                   "--mpirun-arg=--allow-run-as-root"};
+  command.insert(command.end(), args.begin(), args.end());
+  return command;
+}
+
+/// Sets TMPDIR (where the launcher keeps its job's status folder) for the programs this test starts.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(const std::string& path) { setenv("TMPDIR", path.c_str(), 1); }
+  ~TemporaryFolder() { unsetenv("TMPDIR"); }
+};
 
 CommandResult run_mpi(int ranks, const std::vector<std::string>& args) {
   // --allow-run-as-root: CI runs as root; Open MPI refuses root without it.
@@ -121,6 +138,31 @@ TEST(MpiMapErrors, CorruptScanOnOneRankEndsEveryRank) {
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"bad.xyz"}));
 }
 
+// Through the launcher the job's own failure keeps its exit status and its line, and the
+// launcher leaves no status folder.
+TEST(MpiMapErrors, LauncherKeepsTheJobsOwnFailure) {
+  ScratchDir dir;
+  const TemporaryFolder temporary(dir.path());
+  write_text(dir / "bad.xyz", "1 2 3\n4 5 6\n7 8 x\n");
+  const CommandResult result = run_program(
+      OCTORAY_MPI_PATH,
+      launcher_args(2, {ouster_scans(), dir / "bad.xyz", "-o", dir / "out.bt", "--resolution", "0.4", "--threads", "1"}));
+  EXPECT_EQ(result.exit_code, 2) << result.err;
+  EXPECT_EQ(result.err.rfind("octoray: rank 1: " + (dir / "bad.xyz") + ":3: bad number 'x'\n", 0), 0u) << result.err;
+  EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"bad.xyz"}));
+}
+
+TEST(MpiMapErrors, LauncherRefusesBadRanks) {
+  for (const std::string ranks : {"0", "two", "-1"}) {
+    const CommandResult result = run_program(OCTORAY_MPI_PATH, {"--ranks", ranks, ouster_scans(), "-o", "x.bt"});
+    EXPECT_EQ(result.exit_code, 2);
+    EXPECT_EQ(result.err, "octoray: --ranks: '" + ranks + "' is not a number of ranks (1 or more)\n");
+  }
+  const CommandResult nested = run_mpi(1, {"--ranks", "2", ouster_scans(), "-o", "x.bt"});
+  EXPECT_EQ(nested.exit_code, 2);
+  EXPECT_EQ(nested.err.rfind("octoray: --ranks: already running under mpirun or srun", 0), 0u) << nested.err;
+}
+
 /// The processes whose parent is `parent` (mpirun's ranks on this machine), lowest pid first.
 std::vector<pid_t> children_of(pid_t parent) {
   std::vector<pid_t> children;
@@ -177,6 +219,48 @@ TEST(MpiMapErrors, KilledRankEndsTheJobWithoutOutput) {
   EXPECT_TRUE(std::regex_search(err, names_the_rank))
       << err;
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"mpirun.err"}));
+}
+
+// The same kill through the launcher: exit 2, a line naming the dead rank and the scan it
+// was on, no output, no temporary and no status folder left.
+TEST(MpiMapErrors, KilledRankThroughTheLauncherNamesTheRankAndTheFile) {
+  ScratchDir dir;
+  const TemporaryFolder temporary(dir.path());
+  std::vector<std::string> inputs;
+  for (int i = 0; i < 10; ++i) inputs.push_back(ouster_scans());
+  inputs.insert(inputs.end(), {"-o", dir / "out.bt", "--resolution", "0.05", "--max-range", "30", "--threads", "1"});
+  const std::string err_path = dir / "launcher.err";
+  const pid_t launcher = spawn_program(OCTORAY_MPI_PATH, launcher_args(2, inputs), err_path);
+  std::vector<pid_t> ranks;
+  int killed_rank = -1;  // read once the rank runs octoray-mpi (before, it has mpirun's environment)
+  for (int tries = 0; tries < 2000 && killed_rank < 0; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const std::vector<pid_t> mpirun = children_of(launcher);
+    if (mpirun.size() == 1) ranks = children_of(mpirun[0]);
+    if (ranks.size() == 2) killed_rank = world_rank_of(ranks[1]);
+  }
+  ASSERT_GE(killed_rank, 0);
+  // Killed once it traces a scan (before, its line says it starts).
+  const auto line_of_killed_rank = [&] {
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
+      if (entry.path().filename().string().rfind("octoray-mpi-job-", 0) == 0)
+        if (std::ifstream line(entry.path() / ("rank-" + std::to_string(killed_rank))); line)
+          return std::string(std::istreambuf_iterator<char>(line), std::istreambuf_iterator<char>());
+    return std::string();
+  };
+  for (int tries = 0; tries < 2000 && line_of_killed_rank().rfind("tracing ", 0) != 0; ++tries)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  kill(ranks[1], SIGKILL);
+  const int exit_code = wait_exit_within(launcher, 60);
+  const std::string err = read_file_bytes(err_path);
+  EXPECT_EQ(exit_code, 2) << err;
+  // Its last line; mpirun's own lines come before it.
+  const std::regex names_rank_and_file(
+      "\noctoray: rank " + std::to_string(killed_rank) +
+      ": died of signal 9 \\(Killed\\) while (reading|tracing|exchanging the updates of) " + ouster_scans() +
+      " scan [0-9]+[^\n]*; no output written\n$");
+  EXPECT_TRUE(std::regex_search(err, names_rank_and_file)) << err;
+  EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"launcher.err"}));
 }
 
 // --checkpoint-every 2 on 2 ranks: a simulated log of 5 scans, then an .xyz that is corrupt

@@ -2,9 +2,11 @@
 // octoray-mpi: `octoray map` on N MPI ranks, the same file (docs/distributed.md). Every
 // failure ends every rank: agreed failures through all_or_none, the rest by MPI_Abort.
 #include "distributed_file.hpp"
+#include "job_launcher.hpp"
 #include "rank_agreement.hpp"
 #include "rank_checkpoints.hpp"
 #include "rank_mapper.hpp"
+#include "rank_status.hpp"
 #include "rank_summary.hpp"
 #include "scan_dealer.hpp"
 
@@ -59,6 +61,7 @@ int run_mpi_map(const cli::MapArgs& args, const RankOptions& options, MPI_Comm c
                    static_cast<std::size_t>(options.exchange_buffer_mib * 1024 * 1024), comm);
     if (args.checkpoint_every > 0 || args.resume)
       checkpoints.emplace(args.output, cli::map_parameters(args, config), shard_depth, comm);
+    if (rank == 0) rank_status::report_output(args.output);
     if (rank == 0 && requested == Backend::automatic) std::cout << explain_backend(requested) << "\n";
   });
   std::uint64_t scans_done = 0;
@@ -78,7 +81,9 @@ int run_mpi_map(const cli::MapArgs& args, const RankOptions& options, MPI_Comm c
   });
 
   const auto write_start = std::chrono::steady_clock::now();
+  rank_status::report("writing " + args.output.string());
   const uint64_t node_count = write_distributed_tree(mapper->tree(), shard_depth, comm, args.output);
+  rank_status::report("ending after writing " + args.output.string());
   RankReport report{mapper->stats(), mapper->times(), mapper->traffic(), dealer.read_s(), seconds_since(write_start),
                     seconds_since(start), mapper->tree().memory_bytes(), cli::peak_memory_bytes()};
   const RunDescription run{args.output, config.resolution_m, std::string(to_string(backend)), shard_depth, node_count};
@@ -110,7 +115,10 @@ int run(int argc, char** argv, MPI_Comm comm) {
       ->check(cli::at_least(1));
   app.add_flag("--resume", args.resume,
                "Continue a killed job from the last checkpoint every rank holds (same arguments, same rank count)");
-  app.footer("--mls of `octoray map` is not distributed (docs/distributed.md).");
+  app.footer(
+      "octoray-mpi --ranks N [--mpirun-arg ARG]... ARGS starts `mpirun ARG... -n N octoray-mpi ARGS` itself and, "
+      "when a rank dies, names it and the file it was on and exits 2 (docs/distributed.md, \"Failures\").\n"
+      "--mls of `octoray map` is not distributed (docs/distributed.md).");
   cli::add_help_footers(app);
   try {
     app.parse(argc, argv);
@@ -142,8 +150,19 @@ int run(int argc, char** argv, MPI_Comm comm) {
 }  // namespace octoray::mpi
 
 int main(int argc, char** argv) {
+  try {
+    // The launcher is no rank: it starts mpirun, before any MPI_Init.
+    if (const auto request = octoray::mpi::launch_request(argc, argv)) return octoray::mpi::launch_ranks(*request);
+  } catch (const std::exception& error) {
+    std::cerr << "octoray: " << error.what() << std::endl;
+    return octoray::cli::kExitBadInput;
+  }
   MPI_Init(&argc, &argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  octoray::mpi::rank_status::start(rank);
   const int exit_code = octoray::mpi::run(argc, argv, MPI_COMM_WORLD);
+  octoray::mpi::rank_status::end();
   MPI_Finalize();
   return exit_code;
 }

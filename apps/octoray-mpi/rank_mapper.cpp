@@ -2,6 +2,7 @@
 #include "rank_mapper.hpp"
 
 #include "rank_agreement.hpp"
+#include "rank_status.hpp"
 
 #include "core/backend_table.hpp"
 #include "core/clock.hpp"
@@ -59,11 +60,14 @@ void RankMapper::resume(Octree tree, ShardTable shards, std::uint64_t scans_done
 void RankMapper::map(ScanDealer& dealer, const std::function<void(std::uint64_t scans_done)>& after_round) {
   for (;;) {
     bool has_scan = false;
+    std::string dealt_scan;  // "FILE scan K", for rank_status
     all_or_none(comm_, [&] {
       std::optional<DealtScan> dealt = dealer.next();
       computed_.clear();
       if (!dealt) return;
       has_scan = true;
+      dealt_scan = dealt->input.string() + " scan " + std::to_string(dealt->index_in_input);
+      rank_status::report("tracing " + dealt_scan);
       const auto start = std::chrono::steady_clock::now();
       stage_->compute(dealt->scan, computed_);
       times_.traverse_s += seconds_since(start);
@@ -80,6 +84,9 @@ void RankMapper::map(ScanDealer& dealer, const std::function<void(std::uint64_t 
     int round_scans = has_scan ? 1 : 0;
     check_mpi(MPI_Allreduce(MPI_IN_PLACE, &round_scans, 1, MPI_INT, MPI_SUM, comm_), "MPI_Allreduce");
     if (round_scans == 0) return;
+    rank_status::report("exchanging the updates of " + (has_scan ? dealt_scan + ", " : std::string()) +
+                        "the round of the log's scans " + std::to_string(scans_done_) + " to " +
+                        std::to_string(scans_done_ + static_cast<std::uint64_t>(round_scans) - 1));
     if (!balanced_) shards_.balance(gather_counts(comm_, ranks_, count_by_shard(shards_, computed_.updates)));
     balanced_ = true;
     exchange_and_merge(computed_.updates);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "scan_dealer.hpp"
 
+#include "rank_status.hpp"
+
 #include "core/clock.hpp"
 
 namespace octoray::mpi {
@@ -19,7 +21,13 @@ std::optional<DealtScan> ScanDealer::next() {
     source_.reset();
     ++input_;
   };
+  std::size_t reported_input = args_.inputs.size();
   while (input_ < args_.inputs.size()) {
+    if (reported_input != input_) {
+      rank_status::report("reading " + args_.inputs[input_].string() + " scan " +
+                          std::to_string(target_ - first_of_input_));
+      reported_input = input_;
+    }
     if (!source_) source_ = open_scan_source(args_.inputs[input_], options_);
     if (const auto scans = source_->size_hint(); scans && first_of_input_ + *scans <= target_) {
       read_in_input_ = *scans;  // every scan of it belongs to other ranks
