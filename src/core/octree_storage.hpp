@@ -51,16 +51,19 @@ struct Arena {
       block = static_cast<uint32_t>(masks.size());
       masks.push_back(0);
       if ((block >> kChunkShift) >= chunks.size()) {
-        // The first chunk grows with a small tree; a tree that fills one fills the next
-        // too, so later chunks are allocated whole instead of copied as they grow.
-        const std::size_t capacity = chunks.empty() ? 8 * 64 : 8 * kChunkBlocks;  // before emplace_back
+        // The first chunk grows with a small tree. Later chunks start at an eighth and grow
+        // too: whole, the last chunk of each of the 8 subtrees held 1 MiB unused on average,
+        // and an octoray-mpi rank holds parts of all 8 (docs/distributed.md).
+        const std::size_t capacity = chunks.empty() ? 8 * 64 : kChunkBlocks;  // before emplace_back
         chunks.emplace_back().reserve(capacity);
       }
       Chunk& chunk = chunks.back();
-      // The first chunk grows by a quarter, not twice, so that a tree of a few MiB keeps
-      // little spare room (8 subtrees' chunks of up to 2 MiB each).
-      if (chunk.size() == chunk.capacity())
-        chunk.reserve(std::min<std::size_t>(8 * kChunkBlocks, (chunk.capacity() + chunk.capacity() / 4 + 7) & ~std::size_t{7}));
+      // The first chunk grows by a quarter, so that a tree of a few MiB keeps little spare
+      // room; later ones double: each step is fresh memory to fault in and copy (3 steps).
+      if (chunk.size() == chunk.capacity()) {
+        const std::size_t grown = chunks.size() == 1 ? chunk.capacity() + chunk.capacity() / 4 : 2 * chunk.capacity();
+        chunk.reserve(std::min<std::size_t>(8 * kChunkBlocks, (grown + 7) & ~std::size_t{7}));
+      }
       chunk.resize(chunk.size() + 8);
     }
     masks[block] = mask;
