@@ -152,6 +152,22 @@ TEST(MpiMapErrors, LauncherKeepsTheJobsOwnFailure) {
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"bad.xyz"}));
 }
 
+TEST(MpiMapLauncher, WritesTheSingleProcessBytes) {
+  ScratchDir dir;
+  const TemporaryFolder temporary(dir.path());
+  const std::vector<std::string> options{"--resolution", "0.4", "--max-range", "30", "--threads", "1"};
+  std::vector<std::string> args{ouster_scans(), "-o", dir / "ranks.ot"};
+  args.insert(args.end(), options.begin(), options.end());
+  const CommandResult launched = run_program(OCTORAY_MPI_PATH, launcher_args(2, args));
+  ASSERT_EQ(launched.exit_code, 0) << launched.err;
+  EXPECT_EQ(summary_number(launched.out, "ranks"), 2) << launched.out;
+  std::vector<std::string> map_args{"map", ouster_scans(), "-o", dir / "single.ot"};
+  map_args.insert(map_args.end(), options.begin(), options.end());
+  ASSERT_EQ(run_octoray(map_args).exit_code, 0);
+  EXPECT_TRUE(read_file_bytes(dir / "ranks.ot") == read_file_bytes(dir / "single.ot"));
+  EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"ranks.ot", "single.ot"}));
+}
+
 TEST(MpiMapErrors, LauncherRefusesBadRanks) {
   for (const std::string ranks : {"0", "two", "-1"}) {
     const CommandResult result = run_program(OCTORAY_MPI_PATH, {"--ranks", ranks, ouster_scans(), "-o", "x.bt"});
