@@ -10,10 +10,6 @@ namespace octoray::detail {
 namespace {
 constexpr std::size_t kInitialSlots = 1 << 12;
 
-std::size_t slot_of(uint64_t packed, std::size_t slot_mask) {
-  return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ull) >> 20) & slot_mask;
-}
-
 uint64_t brick_code_of(uint64_t packed) {
   const Key brick{uint16_t(packed & 0x1FFF), uint16_t((packed >> 13) & 0x1FFF), uint16_t(packed >> 26)};
   return morton_code(brick);
@@ -27,28 +23,27 @@ const std::array<uint16_t, 512> KeyCollector::kLocalMorton = [] {
   return table;
 }();
 
-KeyCollector::KeyCollector() : slots_(kInitialSlots, 0), slot_brick_(kInitialSlots, 0) {}
+KeyCollector::KeyCollector() : slots_(kInitialSlots, Slot{}) {}
 
 void KeyCollector::clear() {
-  std::fill(slots_.begin(), slots_.end(), 0);
+  std::fill(slots_.begin(), slots_.end(), Slot{});
   brick_packed_.clear();
   brick_count_ = 0;
   last_packed_ = ~uint64_t{0};
 }
 
 std::size_t KeyCollector::memory_bytes() const {
-  return slots_.capacity() * sizeof(uint64_t) + slot_brick_.capacity() * sizeof(uint32_t) +
+  return slots_.capacity() * sizeof(Slot) +
          brick_packed_.capacity() * sizeof(uint64_t) + brick_chunks_.size() * kChunkBricks * sizeof(Brick);
 }
 
 uint32_t KeyCollector::find_or_insert(uint64_t packed) {
   const std::size_t mask = slots_.size() - 1;
   for (std::size_t slot = slot_of(packed, mask);; slot = (slot + 1) & mask) {
-    if (slots_[slot] == packed + 1) return slot_brick_[slot];
-    if (slots_[slot] == 0) {
+    if (slots_[slot].packed_plus_one == packed + 1) return slots_[slot].brick;
+    if (slots_[slot].packed_plus_one == 0) {
       const auto index = static_cast<uint32_t>(brick_count_);
-      slots_[slot] = packed + 1;
-      slot_brick_[slot] = index;
+      slots_[slot] = Slot{packed + 1, index};
       brick_packed_.push_back(packed);
       if (brick_count_ == brick_chunks_.size() * kChunkBricks) add_chunk();
       brick_ref(brick_count_++) = Brick{};  // a brick's first write (or a kept chunk's old bits)
@@ -69,17 +64,13 @@ void KeyCollector::add_chunk() {
 void KeyCollector::grow() {
   const std::size_t size = slots_.size() * 2;
   slots_.clear();
-  slot_brick_.clear();
   reserve_with_huge_pages(slots_, size);
-  reserve_with_huge_pages(slot_brick_, size);
-  slots_.assign(size, 0);
-  slot_brick_.assign(size, 0);
+  slots_.assign(size, Slot{});
   const std::size_t mask = size - 1;
   for (uint32_t index = 0; index < brick_packed_.size(); ++index) {
     std::size_t slot = slot_of(brick_packed_[index], mask);
-    while (slots_[slot] != 0) slot = (slot + 1) & mask;
-    slots_[slot] = brick_packed_[index] + 1;
-    slot_brick_[slot] = index;
+    while (slots_[slot].packed_plus_one != 0) slot = (slot + 1) & mask;
+    slots_[slot] = Slot{brick_packed_[index] + 1, index};
   }
 }
 

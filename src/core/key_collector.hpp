@@ -31,7 +31,12 @@ class KeyCollector {
 
   /// The brick of packed brick coordinates (`packed_brick`), created empty when new. Bricks
   /// never move (they live in fixed chunks): the reference holds until clear().
-  Brick& brick_at(uint64_t packed) { return brick_ref(find_or_insert(packed)); }
+  /// The look-up's common case, a hit in the first slot, is inline: a ray walk calls this
+  /// every few steps and would otherwise spill its vector registers around a call.
+  Brick& brick_at(uint64_t packed) {
+    const Slot& slot = slots_[slot_of(packed, slots_.size() - 1)];
+    return brick_ref(slot.packed_plus_one == packed + 1 ? slot.brick : find_or_insert(packed));
+  }
 
   /// Adds keys through a brick pointer of its own: a local Cursor stays in registers in a
   /// ray walk, where the collector's members would be reloaded after every bit store.
@@ -72,6 +77,9 @@ class KeyCollector {
   void extract_sorted(std::vector<VoxelUpdate>& out) const;
 
  private:
+  static std::size_t slot_of(uint64_t packed, std::size_t slot_mask) {
+    return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ull) >> 20) & slot_mask;
+  }
   static uint64_t packed_brick(const Key& key) {
     return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 13) | ((uint64_t{key.z} >> 3) << 26);
   }
@@ -96,8 +104,12 @@ class KeyCollector {
   /// Morton index inside a brick of the voxel (x | y << 3 | z << 6) & 511.
   static const std::array<uint16_t, 512> kLocalMorton;
 
-  std::vector<uint64_t> slots_;  ///< packed brick coordinates + 1 (0 = empty)
-  std::vector<uint32_t> slot_brick_;
+  /// A slot's brick beside its coordinates: one cache line per look-up.
+  struct Slot {
+    uint64_t packed_plus_one;  ///< packed brick coordinates + 1 (0 = empty)
+    uint32_t brick;
+  };
+  std::vector<Slot> slots_;
   std::vector<uint64_t> brick_packed_;
   static constexpr std::size_t kChunkBricks = kHugePageBytes / sizeof(Brick);  ///< 16384 bricks
   /// A chunk's memory is written only brick by brick, as bricks are used, so a small scan

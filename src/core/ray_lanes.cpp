@@ -7,12 +7,12 @@
 // point; points, rays, drops and steps are counted as in trace_points.
 #include "core/ray_lanes.hpp"
 
+#include "core/lane_bricks.hpp"
 #include "core/lane_step.hpp"
 #include "core/trace_points.hpp"
 
 #include <immintrin.h>
 
-#include <array>
 #include <cstdint>
 
 namespace octoray::detail {
@@ -34,10 +34,6 @@ struct alignas(32) LaneState {
 
 uint64_t pack_key(const uint16_t key[3]) {
   return uint64_t{key[0]} | (uint64_t{key[1]} << 16) | (uint64_t{key[2]} << 32);
-}
-
-Key unpack_key(uint64_t packed) {
-  return Key{static_cast<uint16_t>(packed), static_cast<uint16_t>(packed >> 16), static_cast<uint16_t>(packed >> 32)};
 }
 
 /// Feeds points to lanes: the scalar part of trace_points for each point, up to the walk.
@@ -125,13 +121,12 @@ struct Lanes {
                                         RayCounters& counters) {
   RayCounters run;
   PointFeed feed(origin, points, params, run);
-  std::array<KeyCollector::Cursor, kLanes> cursors{KeyCollector::Cursor(collector), KeyCollector::Cursor(collector),
-                                                   KeyCollector::Cursor(collector), KeyCollector::Cursor(collector)};
+  KeyCollector::Cursor ray_ends(collector);
+  LaneBricks steps(collector);
   LaneState state{};
-  for (int lane = 0; lane < kLanes; ++lane) feed.load(state, lane, cursors[lane]);
+  for (int lane = 0; lane < kLanes; ++lane) feed.load(state, lane, ray_ends);
   Lanes v;
   load_lanes(v, state);
-  alignas(32) uint64_t keys[kLanes];
 
   while (!_mm256_testz_si256(v.active, v.active)) {
     // walk_ray's step.
@@ -147,15 +142,13 @@ struct Lanes {
     const int ending = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_and_si256(done, v.active)));
 
     if (emitting != 0) {
-      _mm256_store_si256(reinterpret_cast<__m256i*>(keys), v.key);
-      for (int lane = 0; lane < kLanes; ++lane)
-        if ((emitting >> lane) & 1) cursors[lane].add_free(unpack_key(keys[lane]));
+      steps.add_free(v.key, emitting);
       run.ray_steps += static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(emitting)));
     }
     if (ending != 0) {
       store_lanes(v, state);
       for (int lane = 0; lane < kLanes; ++lane)
-        if ((ending >> lane) & 1) feed.load(state, lane, cursors[lane]);
+        if ((ending >> lane) & 1) feed.load(state, lane, ray_ends);
       load_lanes(v, state);
     }
   }
