@@ -11,7 +11,7 @@ namespace {
 constexpr std::size_t kInitialSlots = 1 << 12;
 
 uint64_t brick_code_of(uint64_t packed) {
-  const Key brick{uint16_t(packed & 0x1FFF), uint16_t((packed >> 13) & 0x1FFF), uint16_t(packed >> 26)};
+  const Key brick{uint16_t(packed), uint16_t(packed >> 16), uint16_t(packed >> 32)};
   return morton_code(brick);
 }
 }  // namespace
@@ -23,7 +23,7 @@ const std::array<uint16_t, 512> KeyCollector::kLocalMorton = [] {
   return table;
 }();
 
-KeyCollector::KeyCollector() : slots_(kInitialSlots, Slot{}) {}
+KeyCollector::KeyCollector() : slots_(kInitialSlots, Slot{}), slot_mask_(kInitialSlots - 1) {}
 
 void KeyCollector::clear() {
   std::fill(slots_.begin(), slots_.end(), Slot{});
@@ -37,18 +37,17 @@ std::size_t KeyCollector::memory_bytes() const {
          brick_packed_.capacity() * sizeof(uint64_t) + brick_chunks_.size() * kChunkBricks * sizeof(Brick);
 }
 
-uint32_t KeyCollector::find_or_insert(uint64_t packed) {
-  const std::size_t mask = slots_.size() - 1;
-  for (std::size_t slot = slot_of(packed, mask);; slot = (slot + 1) & mask) {
-    if (slots_[slot].packed_plus_one == packed + 1) return slots_[slot].brick;
+KeyCollector::Brick& KeyCollector::find_or_insert(uint64_t packed) {
+  for (std::size_t slot = slot_of(packed, slot_mask_);; slot = (slot + 1) & slot_mask_) {
+    if (slots_[slot].packed_plus_one == packed + 1) return *slots_[slot].brick;
     if (slots_[slot].packed_plus_one == 0) {
-      const auto index = static_cast<uint32_t>(brick_count_);
-      slots_[slot] = Slot{packed + 1, index};
-      brick_packed_.push_back(packed);
       if (brick_count_ == brick_chunks_.size() * kChunkBricks) add_chunk();
-      brick_ref(brick_count_++) = Brick{};  // a brick's first write (or a kept chunk's old bits)
+      Brick& brick = brick_ref(brick_count_++);
+      brick = Brick{};  // a brick's first write (or a kept chunk's old bits)
+      slots_[slot] = Slot{packed + 1, &brick};
+      brick_packed_.push_back(packed);
       if (2 * brick_count_ > slots_.size()) grow();  // keep the load under one half
-      return index;
+      return brick;
     }
   }
 }
@@ -66,11 +65,11 @@ void KeyCollector::grow() {
   slots_.clear();
   reserve_with_huge_pages(slots_, size);
   slots_.assign(size, Slot{});
-  const std::size_t mask = size - 1;
-  for (uint32_t index = 0; index < brick_packed_.size(); ++index) {
-    std::size_t slot = slot_of(brick_packed_[index], mask);
-    while (slots_[slot].packed_plus_one != 0) slot = (slot + 1) & mask;
-    slots_[slot] = Slot{brick_packed_[index] + 1, index};
+  slot_mask_ = size - 1;
+  for (std::size_t index = 0; index < brick_packed_.size(); ++index) {
+    std::size_t slot = slot_of(brick_packed_[index], slot_mask_);
+    while (slots_[slot].packed_plus_one != 0) slot = (slot + 1) & slot_mask_;
+    slots_[slot] = Slot{brick_packed_[index] + 1, &brick_ref(index)};
   }
 }
 

@@ -29,13 +29,14 @@ class KeyCollector {
   void add_free(const Key& key) { add(key, false); }
   void add_occupied(const Key& key) { add(key, true); }
 
-  /// The brick of packed brick coordinates (`packed_brick`), created empty when new. Bricks
-  /// never move (they live in fixed chunks): the reference holds until clear().
+  /// The brick of packed brick coordinates (`packed_brick`: key >> 3 in 16-bit fields x, y,
+  /// z, as the AVX2 lanes hold keys), created empty when new. Bricks never move (they live
+  /// in fixed chunks): the reference holds until clear().
   /// The look-up's common case, a hit in the first slot, is inline: a ray walk calls this
   /// every few steps and would otherwise spill its vector registers around a call.
   Brick& brick_at(uint64_t packed) {
-    const Slot& slot = slots_[slot_of(packed, slots_.size() - 1)];
-    return brick_ref(slot.packed_plus_one == packed + 1 ? slot.brick : find_or_insert(packed));
+    const Slot& slot = slots_[slot_of(packed, slot_mask_)];
+    return slot.packed_plus_one == packed + 1 ? *slot.brick : find_or_insert(packed);
   }
 
   /// Adds keys through a brick pointer of its own: a local Cursor stays in registers in a
@@ -81,7 +82,7 @@ class KeyCollector {
     return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ull) >> 20) & slot_mask;
   }
   static uint64_t packed_brick(const Key& key) {
-    return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 13) | ((uint64_t{key.z} >> 3) << 26);
+    return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 16) | ((uint64_t{key.z} >> 3) << 32);
   }
   static void set_bit(uint64_t* bits, const Key& key) {
     const unsigned local = kLocalMorton[(key.x & 7) | ((key.y & 7) << 3) | ((key.z & 7) << 6)];
@@ -90,14 +91,13 @@ class KeyCollector {
   void add(const Key& key, bool occupied) {
     const uint64_t packed = packed_brick(key);
     if (packed != last_packed_) {
-      last_index_ = find_or_insert(packed);
+      last_brick_ = &brick_at(packed);
       last_packed_ = packed;
     }
-    Brick& brick = brick_ref(last_index_);
-    set_bit(occupied ? brick.occupied_bits : brick.free_bits, key);
+    set_bit(occupied ? last_brick_->occupied_bits : last_brick_->free_bits, key);
   }
   Brick& brick_ref(std::size_t i) { return brick_chunks_[i / kChunkBricks][i % kChunkBricks]; }
-  uint32_t find_or_insert(uint64_t packed);
+  Brick& find_or_insert(uint64_t packed);
   void add_chunk();
   void grow();
 
@@ -107,9 +107,10 @@ class KeyCollector {
   /// A slot's brick beside its coordinates: one cache line per look-up.
   struct Slot {
     uint64_t packed_plus_one;  ///< packed brick coordinates + 1 (0 = empty)
-    uint32_t brick;
+    Brick* brick;
   };
   std::vector<Slot> slots_;
+  std::size_t slot_mask_;  ///< slots_.size() - 1
   std::vector<uint64_t> brick_packed_;
   static constexpr std::size_t kChunkBricks = kHugePageBytes / sizeof(Brick);  ///< 16384 bricks
   /// A chunk's memory is written only brick by brick, as bricks are used, so a small scan
@@ -122,7 +123,7 @@ class KeyCollector {
   std::vector<std::unique_ptr<Brick[], ChunkFree>> brick_chunks_;
   std::size_t brick_count_ = 0;
   uint64_t last_packed_ = ~uint64_t{0};
-  uint32_t last_index_ = 0;
+  Brick* last_brick_ = nullptr;
 };
 
 /// How many updates a brick emits: its voxels in either set.

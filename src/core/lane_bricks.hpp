@@ -18,16 +18,17 @@ class LaneBricks {
   static constexpr int kLanes = 4;
 
   [[gnu::target("avx2")]] explicit LaneBricks(KeyCollector& collector)
-      : collector_(collector), brick_key_(_mm256_set1_epi64x(-1)), free_bits_(_mm256_setzero_si256()) {}
+      : collector_(collector),
+        brick_key_(_mm256_set1_epi64x(-1)),
+        free_bits_(_mm256_setzero_si256()),
+        sink_address_(_mm256_set1_epi64x(static_cast<long long>(reinterpret_cast<uintptr_t>(&sink_)))) {}
 
-  /// Sets the free bit of each key (16-bit fields x, y, z of a 64-bit lane) of the lanes in
-  /// `emitting` (a movemask of four lanes).
-  [[gnu::target("avx2")]] void add_free(__m256i key, int emitting) {
+  /// Sets the free bit of each key (16-bit fields x, y, z of a 64-bit lane) of the lanes
+  /// that are all ones in `emit_lanes`.
+  [[gnu::target("avx2")]] void add_free(__m256i key, __m256i emit_lanes) {
     const __m256i brick = _mm256_srli_epi16(key, 3);
-    const __m256i emit_lanes = lanes_of(emitting);
-    const int moved = _mm256_movemask_pd(
-        _mm256_castsi256_pd(_mm256_andnot_si256(_mm256_cmpeq_epi64(brick, brick_key_), emit_lanes)));
-    if (moved != 0) enter_bricks(brick, moved);
+    const __m256i moved = _mm256_andnot_si256(_mm256_cmpeq_epi64(brick, brick_key_), emit_lanes);
+    if (!_mm256_testz_si256(moved, moved)) enter_bricks(brick, moved);
 
     // The Morton index inside the brick: each field's low 3 bits spread to every third bit
     // (a byte shuffle), then x, y, z interleaved as morton_code does.
@@ -40,9 +41,7 @@ class LaneBricks {
         _mm256_set1_epi64x(0x1FF));
     const __m256i word_offset = _mm256_and_si256(_mm256_srli_epi64(morton, 3), _mm256_set1_epi64x(0x38));
     const __m256i bit = _mm256_sllv_epi64(_mm256_set1_epi64x(1), _mm256_and_si256(morton, _mm256_set1_epi64x(63)));
-    // Lanes that do not emit OR their bit into a sink, so the four ORs need no branch.
-    const __m256i sink = _mm256_set1_epi64x(static_cast<long long>(reinterpret_cast<uintptr_t>(&sink_)));
-    const __m256i address = _mm256_blendv_epi8(sink, _mm256_add_epi64(free_bits_, word_offset), emit_lanes);
+    const __m256i address = _mm256_blendv_epi8(sink_address_, _mm256_add_epi64(free_bits_, word_offset), emit_lanes);
 
     alignas(32) uint64_t addresses[kLanes];
     alignas(32) uint64_t bits[kLanes];
@@ -52,32 +51,26 @@ class LaneBricks {
   }
 
  private:
-  [[gnu::target("avx2")]] static __m256i lanes_of(int mask) {
-    const __m256i lane_bit = _mm256_setr_epi64x(1, 2, 4, 8);
-    return _mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(mask), lane_bit), lane_bit);
-  }
-
-  /// Looks up the bricks of the lanes in `moved`, a ray having stepped into a new brick.
-  [[gnu::target("avx2")]] void enter_bricks(__m256i brick, int moved) {
+  /// Looks up the bricks of the lanes all ones in `moved`, a ray having stepped into a new brick.
+  [[gnu::target("avx2")]] void enter_bricks(__m256i brick, __m256i moved) {
+    const int moved_lanes = _mm256_movemask_pd(_mm256_castsi256_pd(moved));
     alignas(32) uint64_t keys[kLanes];
     alignas(32) uint64_t free_bits[kLanes];
     _mm256_store_si256(reinterpret_cast<__m256i*>(keys), brick);
     _mm256_store_si256(reinterpret_cast<__m256i*>(free_bits), free_bits_);
-    for (int lane = 0; lane < kLanes; ++lane) {
-      if (((moved >> lane) & 1) == 0) continue;
-      const uint64_t b = keys[lane];
-      const uint64_t packed = (b & 0x1FFF) | (((b >> 16) & 0x1FFF) << 13) | (((b >> 32) & 0x1FFF) << 26);
-      free_bits[lane] = reinterpret_cast<uintptr_t>(collector_.brick_at(packed).free_bits);
-    }
+    for (int lane = 0; lane < kLanes; ++lane)
+      if ((moved_lanes >> lane) & 1) free_bits[lane] = reinterpret_cast<uintptr_t>(collector_.brick_at(keys[lane]).free_bits);
     free_bits_ = _mm256_load_si256(reinterpret_cast<const __m256i*>(free_bits));
-    brick_key_ = _mm256_blendv_epi8(brick_key_, brick, lanes_of(moved));
+    brick_key_ = _mm256_blendv_epi8(brick_key_, brick, moved);
   }
 
   KeyCollector& collector_;
   /// Each lane's brick (key >> 3 per field; no key's brick at first) and its free words.
   __m256i brick_key_;
   __m256i free_bits_;
+  /// Lanes that do not emit OR their bit into sink_.
   uint64_t sink_ = 0;
+  __m256i sink_address_;
 };
 
 }  // namespace octoray::detail

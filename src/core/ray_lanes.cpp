@@ -44,8 +44,9 @@ class PointFeed {
       : origin_(origin), points_(points), params_(params), run_(run) {}
 
   /// Loads the next ray that has a walk into `lane`, emitting its origin voxel and occupied
-  /// endpoint through `cursor`; false when the points are used up.
-  bool load(LaneState& state, int lane, KeyCollector::Cursor& cursor) {
+  /// endpoint through `cursor`; false when the points are used up. Compiled for AVX2 as
+  /// the walk is: the keys' floor is then one instruction, not a software rounding.
+  [[gnu::target("avx2")]] bool load(LaneState& state, int lane, KeyCollector::Cursor& cursor) {
     while (next_ < points_.size()) {
       const Eigen::Vector3f& point = points_[next_++];
       if (!is_finite(point)) {
@@ -138,11 +139,12 @@ struct Lanes {
     const __m256d t_min = _mm256_min_pd(_mm256_min_pd(v.t_x, v.t_y), v.t_z);
     const __m256d beyond = _mm256_cmp_pd(t_min, v.length, _CMP_GT_OQ);
     const __m256i done = _mm256_or_si256(at_target, _mm256_castpd_si256(beyond));
-    const int emitting = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_andnot_si256(done, v.active)));
+    const __m256i emit_lanes = _mm256_andnot_si256(done, v.active);
+    const int emitting = _mm256_movemask_pd(_mm256_castsi256_pd(emit_lanes));
     const int ending = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_and_si256(done, v.active)));
 
     if (emitting != 0) {
-      steps.add_free(v.key, emitting);
+      steps.add_free(v.key, emit_lanes);
       run.ray_steps += static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(emitting)));
     }
     if (ending != 0) {
