@@ -28,14 +28,14 @@ struct LaneAxes {
 /// its step (a lanes struct with t_x.., d_x.., s_x.. and key, as both walks keep them).
 template <class Lanes>
 [[gnu::target("avx2")]] inline void take_step(Lanes& v, const LaneAxes& axes) {
-  // Adding +0.0 leaves the other axes' t as they are (t is never NaN).
+  // Adding +0.0 leaves the other axes' t as they are (t is never NaN); z, chosen when
+  // neither x nor y is, keeps its old t by a blend instead (one instruction fewer).
   v.t_x = _mm256_add_pd(v.t_x, _mm256_and_pd(axes.on_x, v.d_x));
   v.t_y = _mm256_add_pd(v.t_y, _mm256_and_pd(axes.on_y, v.d_y));
-  v.t_z = _mm256_add_pd(v.t_z, _mm256_and_pd(axes.on_z, v.d_z));
-  const __m256i step_x = _mm256_and_si256(_mm256_castpd_si256(axes.on_x), v.s_x);
-  const __m256i step_y = _mm256_and_si256(_mm256_castpd_si256(axes.on_y), v.s_y);
-  const __m256i step_z = _mm256_and_si256(_mm256_castpd_si256(axes.on_z), v.s_z);
-  v.key = _mm256_add_epi16(v.key, _mm256_or_si256(_mm256_or_si256(step_x, step_y), step_z));
+  v.t_z = _mm256_blendv_pd(_mm256_add_pd(v.t_z, v.d_z), v.t_z, _mm256_or_pd(axes.on_x, axes.on_y));
+  const __m256i step = _mm256_blendv_epi8(_mm256_blendv_epi8(v.s_z, v.s_y, _mm256_castpd_si256(axes.on_y)), v.s_x,
+                                          _mm256_castpd_si256(axes.on_x));
+  v.key = _mm256_add_epi16(v.key, step);
 }
 
 }  // namespace octoray::detail

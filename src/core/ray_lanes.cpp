@@ -128,6 +128,7 @@ struct Lanes {
   for (int lane = 0; lane < kLanes; ++lane) feed.load(state, lane, ray_ends);
   Lanes v;
   load_lanes(v, state);
+  __m256i step_counts = _mm256_setzero_si256();
 
   while (!_mm256_testz_si256(v.active, v.active)) {
     // walk_ray's step.
@@ -139,21 +140,23 @@ struct Lanes {
     const __m256d t_min = _mm256_min_pd(_mm256_min_pd(v.t_x, v.t_y), v.t_z);
     const __m256d beyond = _mm256_cmp_pd(t_min, v.length, _CMP_GT_OQ);
     const __m256i done = _mm256_or_si256(at_target, _mm256_castpd_si256(beyond));
+    // Nearly every step emits in some lane: no branch on it (lanes that do not emit write
+    // to LaneBricks' sink), and each lane counts its steps (subtracting all ones adds 1).
     const __m256i emit_lanes = _mm256_andnot_si256(done, v.active);
-    const int emitting = _mm256_movemask_pd(_mm256_castsi256_pd(emit_lanes));
-    const int ending = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_and_si256(done, v.active)));
-
-    if (emitting != 0) {
-      steps.add_free(v.key, emit_lanes);
-      run.ray_steps += static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(emitting)));
-    }
-    if (ending != 0) {
+    steps.add_free(v.key, emit_lanes);
+    step_counts = _mm256_sub_epi64(step_counts, emit_lanes);
+    const __m256i ending_lanes = _mm256_and_si256(done, v.active);
+    if (!_mm256_testz_si256(ending_lanes, ending_lanes)) {
+      const int ending = _mm256_movemask_pd(_mm256_castsi256_pd(ending_lanes));
       store_lanes(v, state);
       for (int lane = 0; lane < kLanes; ++lane)
         if ((ending >> lane) & 1) feed.load(state, lane, ray_ends);
       load_lanes(v, state);
     }
   }
+  alignas(32) uint64_t lane_steps[kLanes];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lane_steps), step_counts);
+  for (const uint64_t steps_of_lane : lane_steps) run.ray_steps += steps_of_lane;
   counters += run;
 }
 
