@@ -46,7 +46,7 @@ KeyCollector::Brick& KeyCollector::find_or_insert(uint64_t packed) {
       brick = Brick{};  // a brick's first write (or a kept chunk's old bits)
       slots_[slot] = Slot{packed + 1, &brick};
       brick_packed_.push_back(packed);
-      if (2 * brick_count_ > slots_.size()) grow();  // keep the load under one half
+      if (4 * brick_count_ > slots_.size()) grow();  // keep the load under a quarter
       return brick;
     }
   }
