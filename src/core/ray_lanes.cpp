@@ -105,26 +105,16 @@ struct Lanes {
   v.s_z = _mm256_load_si256(reinterpret_cast<const __m256i*>(m.step[2]));
 }
 
-/// Takes lane `lane` of each register from `m`, where PointFeed::load has just written it:
-/// one lane's scalars broadcast and blended in. Loading whole registers right after
-/// those scalar stores would stall, a wide load not being forwarded from narrower stores.
-[[gnu::target("avx2")]] inline void blend_lane(__m256d& lanes, const double* row, int lane, __m256i in_lane) {
-  lanes = _mm256_blendv_pd(lanes, _mm256_broadcast_sd(row + lane), _mm256_castsi256_pd(in_lane));
-}
-
-[[gnu::target("avx2")]] inline void blend_lane(__m256i& lanes, const uint64_t* row, int lane, __m256i in_lane) {
-  lanes = _mm256_blendv_epi8(lanes, _mm256_set1_epi64x(static_cast<long long>(row[lane])), in_lane);
-}
-
-[[gnu::target("avx2")]] inline void load_lane(Lanes& v, const LaneState& m, int lane) {
-  const __m256i in_lane = _mm256_cmpeq_epi64(_mm256_setr_epi64x(0, 1, 2, 3), _mm256_set1_epi64x(lane));
-  blend_lane(v.t_x, m.t[0], lane, in_lane), blend_lane(v.t_y, m.t[1], lane, in_lane);
-  blend_lane(v.t_z, m.t[2], lane, in_lane), blend_lane(v.d_x, m.delta[0], lane, in_lane);
-  blend_lane(v.d_y, m.delta[1], lane, in_lane), blend_lane(v.d_z, m.delta[2], lane, in_lane);
-  blend_lane(v.length, m.length, lane, in_lane), blend_lane(v.key, m.key, lane, in_lane);
-  blend_lane(v.target, m.target, lane, in_lane), blend_lane(v.active, m.active, lane, in_lane);
-  blend_lane(v.s_x, m.step[0], lane, in_lane), blend_lane(v.s_y, m.step[1], lane, in_lane);
-  blend_lane(v.s_z, m.step[2], lane, in_lane);
+[[gnu::target("avx2")]] inline void store_lanes(const Lanes& v, LaneState& m) {
+  _mm256_store_pd(m.t[0], v.t_x), _mm256_store_pd(m.t[1], v.t_y), _mm256_store_pd(m.t[2], v.t_z);
+  _mm256_store_pd(m.delta[0], v.d_x), _mm256_store_pd(m.delta[1], v.d_y), _mm256_store_pd(m.delta[2], v.d_z);
+  _mm256_store_pd(m.length, v.length);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.key), v.key);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.target), v.target);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.active), v.active);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.step[0]), v.s_x);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.step[1]), v.s_y);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(m.step[2]), v.s_z);
 }
 
 [[gnu::target("avx2")]] void trace_avx2(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
@@ -158,11 +148,10 @@ struct Lanes {
     const __m256i ending_lanes = _mm256_and_si256(done, v.active);
     if (!_mm256_testz_si256(ending_lanes, ending_lanes)) {
       const int ending = _mm256_movemask_pd(_mm256_castsi256_pd(ending_lanes));
-      for (int lane = 0; lane < kLanes; ++lane) {
-        if (((ending >> lane) & 1) == 0) continue;
-        feed.load(state, lane, ray_ends);
-        load_lane(v, state, lane);
-      }
+      store_lanes(v, state);
+      for (int lane = 0; lane < kLanes; ++lane)
+        if ((ending >> lane) & 1) feed.load(state, lane, ray_ends);
+      load_lanes(v, state);
     }
   }
   alignas(32) uint64_t lane_steps[kLanes];
