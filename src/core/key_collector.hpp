@@ -39,6 +39,13 @@ class KeyCollector {
     return slot.packed_plus_one == packed + 1 ? *slot.brick : find_or_insert(packed);
   }
 
+  /// The slot table as the AVX2 lanes read it (lane_bricks.hpp): slot i, 16 bytes at
+  /// byte 16 i, holds packed + 1 (0 when empty) and then its Brick*; a brick's first probe
+  /// is slot (packed * kSlotHashFactor >> 20) & slot_mask(). Valid until the next insertion.
+  static constexpr uint64_t kSlotHashFactor = 0x9E3779B97F4A7C15ull;
+  const void* slot_table() const { return slots_.data(); }
+  std::size_t slot_mask() const { return slot_mask_; }
+
   /// Adds keys through a brick pointer of its own: a local Cursor stays in registers in a
   /// ray walk, where the collector's members would be reloaded after every bit store.
   /// Several cursors may add to one collector.
@@ -79,7 +86,7 @@ class KeyCollector {
 
  private:
   static std::size_t slot_of(uint64_t packed, std::size_t slot_mask) {
-    return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ull) >> 20) & slot_mask;
+    return static_cast<std::size_t>((packed * kSlotHashFactor) >> 20) & slot_mask;
   }
   static uint64_t packed_brick(const Key& key) {
     return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 16) | ((uint64_t{key.z} >> 3) << 32);
@@ -109,6 +116,7 @@ class KeyCollector {
     uint64_t packed_plus_one;  ///< packed brick coordinates + 1 (0 = empty)
     Brick* brick;
   };
+  static_assert(sizeof(Slot) == 16 && sizeof(Brick*) == 8);
   std::vector<Slot> slots_;
   std::size_t slot_mask_;  ///< slots_.size() - 1
   std::vector<uint64_t> brick_packed_;

@@ -9,11 +9,15 @@
 
 #include <immintrin.h>
 
+#include <cstddef>
 #include <cstdint>
 
 namespace octoray::detail {
 
 class LaneBricks {
+  // A slot's Brick* is taken as the address of the brick's free words.
+  static_assert(offsetof(KeyCollector::Brick, free_bits) == 0);
+
  public:
   static constexpr int kLanes = 4;
 
@@ -28,7 +32,7 @@ class LaneBricks {
   [[gnu::target("avx2")]] void add_free(__m256i key, __m256i emit_lanes) {
     const __m256i brick = _mm256_srli_epi16(key, 3);
     const __m256i moved = _mm256_andnot_si256(_mm256_cmpeq_epi64(brick, brick_key_), emit_lanes);
-    if (!_mm256_testz_si256(moved, moved)) enter_bricks(brick, moved);
+    enter_bricks(brick, moved);
 
     // The Morton index inside the brick: each field's low 3 bits spread to every third bit
     // (a byte shuffle), then x, y, z interleaved as morton_code does.
@@ -51,19 +55,45 @@ class LaneBricks {
   }
 
  private:
-  /// Looks up the bricks of the lanes all ones in `moved`, a ray having stepped into a new brick.
+  /// Looks up the bricks of the lanes all ones in `moved`, a ray having stepped into a new
+  /// brick (about every eighth step of a lane, at random): the first probe of all four lanes
+  /// by gathers, every step, since a branch on `moved` mispredicts so often that it cost more
+  /// than the look-ups. Only lanes whose brick is not in its first slot take the scalar path.
   [[gnu::target("avx2")]] void enter_bricks(__m256i brick, __m256i moved) {
-    const int moved_lanes = _mm256_movemask_pd(_mm256_castsi256_pd(moved));
+    const auto* slots = static_cast<const long long*>(collector_.slot_table());
+    const __m256i offset = _mm256_slli_epi64(
+        _mm256_and_si256(_mm256_srli_epi64(multiply(brick, KeyCollector::kSlotHashFactor), 20),
+                         _mm256_set1_epi64x(static_cast<long long>(collector_.slot_mask()))),
+        4);
+    const __m256i in_slot = _mm256_i64gather_epi64(slots, offset, 1);
+    const __m256i slot_brick = _mm256_i64gather_epi64(slots + 1, offset, 1);
+    const __m256i hit = _mm256_cmpeq_epi64(in_slot, _mm256_add_epi64(brick, _mm256_set1_epi64x(1)));
+    free_bits_ = _mm256_blendv_epi8(free_bits_, slot_brick, _mm256_and_si256(moved, hit));
+    brick_key_ = _mm256_blendv_epi8(brick_key_, brick, moved);
+    const __m256i missed = _mm256_andnot_si256(hit, moved);
+    if (!_mm256_testz_si256(missed, missed)) look_up_missed(brick, missed);
+  }
+
+  /// `brick * factor` modulo 2^64 in each lane, from 32-bit products (AVX2 has no 64-bit one).
+  [[gnu::target("avx2")]] static __m256i multiply(__m256i value, uint64_t factor) {
+    const __m256i low = _mm256_set1_epi64x(static_cast<long long>(factor & 0xFFFFFFFF));
+    const __m256i high = _mm256_set1_epi64x(static_cast<long long>(factor >> 32));
+    const __m256i cross = _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(value, 32), low),
+                                           _mm256_mul_epu32(value, high));
+    return _mm256_add_epi64(_mm256_mul_epu32(value, low), _mm256_slli_epi64(cross, 32));
+  }
+
+  [[gnu::target("avx2")]] void look_up_missed(__m256i brick, __m256i missed) {
+    const int missed_lanes = _mm256_movemask_pd(_mm256_castsi256_pd(missed));
     alignas(32) uint64_t keys[kLanes];
     _mm256_store_si256(reinterpret_cast<__m256i*>(keys), brick);
     long long found[kLanes] = {};
     for (int lane = 0; lane < kLanes; ++lane)
-      if ((moved_lanes >> lane) & 1)
+      if ((missed_lanes >> lane) & 1)
         found[lane] = static_cast<long long>(reinterpret_cast<uintptr_t>(collector_.brick_at(keys[lane]).free_bits));
     // Built from registers, not read back from four scalar stores: a wide load of narrower
     // stores cannot be forwarded and stalls the loop (perf annotate put 10 % of it there).
-    free_bits_ = _mm256_blendv_epi8(free_bits_, _mm256_setr_epi64x(found[0], found[1], found[2], found[3]), moved);
-    brick_key_ = _mm256_blendv_epi8(brick_key_, brick, moved);
+    free_bits_ = _mm256_blendv_epi8(free_bits_, _mm256_setr_epi64x(found[0], found[1], found[2], found[3]), missed);
   }
 
   KeyCollector& collector_;
