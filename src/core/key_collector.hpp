@@ -32,8 +32,8 @@ class KeyCollector {
   /// The brick of packed brick coordinates (`packed_brick`: key >> 3 in 16-bit fields x, y,
   /// z, as the AVX2 lanes hold keys), created empty when new. Bricks never move (they live
   /// in fixed chunks): the reference holds until clear().
-  /// The look-up's common case, a hit in the first slot, is inline: a ray walk calls this
-  /// every few steps and would otherwise spill its vector registers around a call.
+  /// The look-up's common case, a hit in the first slot, is inline: a Cursor's walk calls
+  /// this at every brick it enters, and a call would cost it its registers.
   Brick& brick_at(uint64_t packed) {
     const Slot& slot = slots_[slot_of(packed, slot_mask_)];
     return slot.packed_plus_one == packed + 1 ? *slot.brick : find_or_insert(packed);

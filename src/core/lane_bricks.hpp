@@ -83,6 +83,8 @@ class LaneBricks {
     return _mm256_add_epi64(_mm256_mul_epu32(value, low), _mm256_slli_epi64(cross, 32));
   }
 
+  /// The scalar look-up (KeyCollector::brick_at, which inserts new bricks) for the lanes in
+  /// `missed`.
   [[gnu::target("avx2")]] void look_up_missed(__m256i brick, __m256i missed) {
     const int missed_lanes = _mm256_movemask_pd(_mm256_castsi256_pd(missed));
     alignas(32) uint64_t keys[kLanes];
