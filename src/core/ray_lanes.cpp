@@ -7,12 +7,12 @@
 // point; points, rays, drops and steps are counted as in trace_points.
 #include "core/ray_lanes.hpp"
 
+#include "core/lane_bricks.hpp"
 #include "core/lane_step.hpp"
 #include "core/trace_points.hpp"
 
 #include <immintrin.h>
 
-#include <array>
 #include <cstdint>
 
 namespace octoray::detail {
@@ -36,10 +36,6 @@ uint64_t pack_key(const uint16_t key[3]) {
   return uint64_t{key[0]} | (uint64_t{key[1]} << 16) | (uint64_t{key[2]} << 32);
 }
 
-Key unpack_key(uint64_t packed) {
-  return Key{static_cast<uint16_t>(packed), static_cast<uint16_t>(packed >> 16), static_cast<uint16_t>(packed >> 32)};
-}
-
 /// Feeds points to lanes: the scalar part of trace_points for each point, up to the walk.
 class PointFeed {
  public:
@@ -48,8 +44,9 @@ class PointFeed {
       : origin_(origin), points_(points), params_(params), run_(run) {}
 
   /// Loads the next ray that has a walk into `lane`, emitting its origin voxel and occupied
-  /// endpoint through `cursor`; false when the points are used up.
-  bool load(LaneState& state, int lane, KeyCollector::Cursor& cursor) {
+  /// endpoint through `cursor`; false when the points are used up. Compiled for AVX2 as
+  /// the walk is: the keys' floor is then one instruction, not a software rounding.
+  [[gnu::target("avx2")]] bool load(LaneState& state, int lane, KeyCollector::Cursor& cursor) {
     while (next_ < points_.size()) {
       const Eigen::Vector3f& point = points_[next_++];
       if (!is_finite(point)) {
@@ -125,13 +122,13 @@ struct Lanes {
                                         RayCounters& counters) {
   RayCounters run;
   PointFeed feed(origin, points, params, run);
-  std::array<KeyCollector::Cursor, kLanes> cursors{KeyCollector::Cursor(collector), KeyCollector::Cursor(collector),
-                                                   KeyCollector::Cursor(collector), KeyCollector::Cursor(collector)};
+  KeyCollector::Cursor ray_ends(collector);
+  LaneBricks steps(collector);
   LaneState state{};
-  for (int lane = 0; lane < kLanes; ++lane) feed.load(state, lane, cursors[lane]);
+  for (int lane = 0; lane < kLanes; ++lane) feed.load(state, lane, ray_ends);
   Lanes v;
   load_lanes(v, state);
-  alignas(32) uint64_t keys[kLanes];
+  __m256i step_counts = _mm256_setzero_si256();
 
   while (!_mm256_testz_si256(v.active, v.active)) {
     // walk_ray's step.
@@ -143,22 +140,23 @@ struct Lanes {
     const __m256d t_min = _mm256_min_pd(_mm256_min_pd(v.t_x, v.t_y), v.t_z);
     const __m256d beyond = _mm256_cmp_pd(t_min, v.length, _CMP_GT_OQ);
     const __m256i done = _mm256_or_si256(at_target, _mm256_castpd_si256(beyond));
-    const int emitting = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_andnot_si256(done, v.active)));
-    const int ending = _mm256_movemask_pd(_mm256_castsi256_pd(_mm256_and_si256(done, v.active)));
-
-    if (emitting != 0) {
-      _mm256_store_si256(reinterpret_cast<__m256i*>(keys), v.key);
-      for (int lane = 0; lane < kLanes; ++lane)
-        if ((emitting >> lane) & 1) cursors[lane].add_free(unpack_key(keys[lane]));
-      run.ray_steps += static_cast<uint64_t>(__builtin_popcount(static_cast<unsigned>(emitting)));
-    }
-    if (ending != 0) {
+    // Nearly every step emits in some lane: no branch on it (lanes that do not emit write
+    // to LaneBricks' sink), and each lane counts its steps (subtracting all ones adds 1).
+    const __m256i emit_lanes = _mm256_andnot_si256(done, v.active);
+    steps.add_free(v.key, emit_lanes);
+    step_counts = _mm256_sub_epi64(step_counts, emit_lanes);
+    const __m256i ending_lanes = _mm256_and_si256(done, v.active);
+    if (!_mm256_testz_si256(ending_lanes, ending_lanes)) {
+      const int ending = _mm256_movemask_pd(_mm256_castsi256_pd(ending_lanes));
       store_lanes(v, state);
       for (int lane = 0; lane < kLanes; ++lane)
-        if ((ending >> lane) & 1) feed.load(state, lane, cursors[lane]);
+        if ((ending >> lane) & 1) feed.load(state, lane, ray_ends);
       load_lanes(v, state);
     }
   }
+  alignas(32) uint64_t lane_steps[kLanes];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(lane_steps), step_counts);
+  for (const uint64_t steps_of_lane : lane_steps) run.ray_steps += steps_of_lane;
   counters += run;
 }
 
