@@ -1,4 +1,5 @@
 target_sources(octoray PRIVATE
+  arena_fill.cpp
   backend.cpp
   class_grid.cpp
   config.cpp

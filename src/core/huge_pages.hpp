@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <new>
+#include <utility>
 #include <vector>
 
 #if defined(__linux__)
@@ -65,6 +66,14 @@ struct HugePageAllocator {
   void deallocate(T* data, std::size_t count) {
     if (count * sizeof(T) < kHugePageBytes) return std::allocator<T>().deallocate(data, count);
     ::operator delete(data, std::align_val_t(kHugePageBytes));
+  }
+  /// Sizing a vector writes nothing: the octree's chunks are resized to nodes already
+  /// written (ArenaFill) or about to be (Arena::allocate_block).
+  template <class U>
+  void construct(U*) noexcept {}
+  template <class U, class... Args>
+  void construct(U* data, Args&&... args) {
+    ::new (static_cast<void*>(data)) U(std::forward<Args>(args)...);
   }
   template <class U>
   bool operator==(const HugePageAllocator<U>&) const {

@@ -2,17 +2,21 @@
 // Conversion to and from octomap::OcTree, node for node. Both directions walk the two
 // trees' nodes directly and in parallel per subtree: OctoMap's own way in (its .ot stream
 // reader) costs a stream read and a counted insert per node.
+#include "core/arena_fill.hpp"
 #include "core/octree_storage.hpp"
 
 #include <octomap/OcTree.h>
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
+#include <deque>
 #include <vector>
 
 namespace octoray {
 
 using detail::Arena;
+using detail::ArenaFill;
 using detail::kNoChildren;
 using detail::kTopArena;
 using detail::Node;
@@ -37,6 +41,9 @@ OcChildren children_of(const OcNode* node) { return node->*kChildren; }
 // down to the level where the mapped box splits), so parallel tasks are taken where the
 // tree branches: the first level that has at least this many nodes.
 constexpr std::size_t kMinTasks = 64;
+// Copying from OctoMap splits finer: its subtrees are copied in about the time it takes to
+// read their nodes, so the threads must end together.
+constexpr std::size_t kMinFromOctomapTasks = 512;
 
 // ---- octoray -> OctoMap
 
@@ -127,23 +134,67 @@ uint8_t octomap_child_mask(OcChildren kids) {
   return mask;
 }
 
-// Copies the children of `from` and their descendants into `arena`; returns their block.
-uint32_t copy_children_from_octomap(const OcNode* from, Arena& arena) {
+// Copies the children of `from` and their descendants; returns their block.
+uint32_t copy_children_from_octomap(const OcNode* from, ArenaFill& fill, int thread) {
   OcChildren kids = children_of(from);
   const uint8_t mask = octomap_child_mask(kids);
   if (mask == 0) return kNoChildren;
-  const uint32_t block = arena.allocate_block(mask, 0.0f);
+  const ArenaFill::Block block = fill.allocate(mask, thread);
   // OctoMap's nodes are visited once each, in pre-order: the order in which its reader and
   // insert allocate them, so the reads stream through memory.
   for (int i = 0; i < 8; ++i) {
     if (!((mask >> i) & 1)) continue;
     const auto* kid = static_cast<const OcNode*>(kids[i]);
     const float log_odds = kid->getLogOdds();
-    const uint32_t grandkids = copy_children_from_octomap(kid, arena);
-    // Found again after the call: allocating may move a chunk that is still growing.
-    arena.block_nodes(block)[i] = Node{log_odds, grandkids};
+    block.nodes[i] = Node{log_odds, copy_children_from_octomap(kid, fill, thread)};
   }
-  return block;
+  return block.index;
+}
+
+struct FromOctomapTask {
+  const OcNode* from;
+  Node* to;     ///< its copy, whose descendants are left to copy
+  int subtree;  ///< the root's child above it, whose arena holds its descendants
+};
+
+// Copies the root and the levels below it down to the first level that has
+// kMinFromOctomapTasks nodes (or the deepest), on thread slot 0, and returns that level's
+// nodes, whose subtrees are left to copy.
+std::vector<FromOctomapTask> copy_top_from_octomap(const OcNode* root, detail::OctreeStorage& impl,
+                                                   std::deque<ArenaFill>& fills) {
+  impl.has_root = true;
+  impl.root.log_odds = root->getLogOdds();
+  std::vector<FromOctomapTask> level, next;
+  OcChildren kids = children_of(root);
+  const uint8_t mask = octomap_child_mask(kids);
+  if (mask == 0) return level;
+  Arena& top = impl.arenas[kTopArena];
+  impl.root.children = top.allocate_block(mask, 0.0f);
+  for (int i = 0; i < 8; ++i) {
+    if (!((mask >> i) & 1)) continue;
+    const auto* kid = static_cast<const OcNode*>(kids[i]);
+    Node& to = top.node(impl.root.children * 8 + i);  // the top arena does not grow again
+    to.log_odds = kid->getLogOdds();
+    level.push_back({kid, &to, i});
+  }
+  while (level.size() < kMinFromOctomapTasks && !level.empty()) {
+    next.clear();
+    for (const FromOctomapTask& task : level) {
+      OcChildren task_kids = children_of(task.from);
+      const uint8_t task_mask = octomap_child_mask(task_kids);
+      if (task_mask == 0) continue;
+      const ArenaFill::Block block = fills[task.subtree].allocate(task_mask, 0);
+      task.to->children = block.index;
+      for (int i = 0; i < 8; ++i) {
+        if (!((task_mask >> i) & 1)) continue;
+        const auto* kid = static_cast<const OcNode*>(task_kids[i]);
+        block.nodes[i].log_odds = kid->getLogOdds();
+        next.push_back({kid, &block.nodes[i], task.subtree});
+      }
+    }
+    std::swap(level, next);
+  }
+  return level;
 }
 
 }  // namespace
@@ -156,24 +207,19 @@ Octree Octree::from_octomap(const octomap::OcTree& source) {
   params.clamp_max = source.getClampingThresMaxLog();
   params.occupied = source.getOccupancyThresLog();
   Octree tree(source.getResolution(), params);
-  const OcNode* root = source.getRoot();
-  if (root == nullptr) return tree;
+  if (source.getRoot() == nullptr) return tree;
   detail::OctreeStorage& impl = *tree.impl_;
-  impl.has_root = true;
-  impl.root.log_odds = root->getLogOdds();
-  OcChildren kids = children_of(root);
-  const uint8_t mask = octomap_child_mask(kids);
-  if (mask == 0) return tree;
-  Arena& top = impl.arenas[kTopArena];
-  impl.root.children = top.allocate_block(mask, 0.0f);
-  // Each of the root's subtrees has an arena of its own, so they fill in parallel.
-  tbb::parallel_for(0, 8, [&](int i) {
-    if (!((mask >> i) & 1)) return;
-    const auto* from = static_cast<const OcNode*>(kids[i]);
-    Node& to = top.node(impl.root.children * 8 + i);  // the top arena does not grow here
-    to.log_odds = from->getLogOdds();
-    to.children = copy_children_from_octomap(from, impl.arenas[i]);
+  // The threads share each root subtree's arena, so that the work splits where the tree
+  // branches, not by the root's 8 subtrees (one of which may hold half the nodes).
+  const int threads = tbb::this_task_arena::max_concurrency();
+  std::deque<ArenaFill> fills;  // not movable: each holds a lock
+  for (int i = 0; i < 8; ++i) fills.emplace_back(impl.arenas[i], threads);
+  const std::vector<FromOctomapTask> tasks = copy_top_from_octomap(source.getRoot(), impl, fills);
+  tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t t) {
+    const int thread = tbb::this_task_arena::current_thread_index();
+    tasks[t].to->children = copy_children_from_octomap(tasks[t].from, fills[tasks[t].subtree], thread);
   }, tbb::simple_partitioner());
+  for (ArenaFill& fill : fills) fill.finish();
   return tree;
 }
 
