@@ -2,6 +2,7 @@
 // Octree::to_octomap and Octree::from_octomap against the trees OctoMap builds itself:
 // its .ot reader is the reference for to_octomap (same nodes, node count and bytes), and
 // from_octomap must copy every value as it is, whether or not it follows OctoMap's rules.
+#include "core/arena_fill.hpp"
 #include "support/octomap_oracle.hpp"
 
 #include <octoray/mapper.hpp>
@@ -9,7 +10,9 @@
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
+#include <tbb/task_arena.h>
 
+#include <random>
 #include <sstream>
 #include <tuple>
 #include <vector>
@@ -133,6 +136,69 @@ TEST_F(OctomapBridgeTest, ValuesAreCopiedAsTheyAreNotRecomputed) {
   Octree recomputed = tree;
   recomputed.update_inner_occupancy();
   EXPECT_FALSE(recomputed == tree);
+}
+
+Octree from_octomap_on(int threads, const octomap::OcTree& source) {
+  Octree tree(source.getResolution(), LogOddsParams{});
+  tbb::task_arena(threads).execute([&] { tree = Octree::from_octomap(source); });
+  return tree;
+}
+
+// Blocks of a thread's last run that it did not use: free, so a copy is at most this much
+// larger than one made by a single thread.
+std::size_t unused_run_bytes(int threads) {
+  return std::size_t(threads) * 8 * detail::ArenaFill::kSegmentBlocks * (8 * sizeof(float) * 2 + 1);
+}
+
+TEST_F(OctomapBridgeTest, ThreadsSharingASubtreeCopyAsOneThreadDoes) {
+  const std::unique_ptr<octomap::OcTree> source = read_by_octomap(*ouster_);
+  const Octree one = from_octomap_on(1, *source);
+  const Octree eight = from_octomap_on(8, *source);  // more threads than the 8 subtrees
+  EXPECT_TRUE(one == *ouster_);
+  EXPECT_TRUE(eight == *ouster_);
+  EXPECT_EQ(eight.node_count(), ouster_->node_count());
+  EXPECT_EQ(eight.leaf_count(), ouster_->leaf_count());  // the unused blocks are free blocks
+  EXPECT_LE(eight.memory_bytes(), one.memory_bytes() + unused_run_bytes(8));
+  // Growing the copies (the free blocks first) keeps them equal to OctoMap's expanded tree.
+  Octree expanded = eight;
+  expanded.expand();
+  const std::unique_ptr<octomap::OcTree> reference = ouster_->to_octomap();
+  reference->expand();
+  EXPECT_EQ(test::octomap_ot_bytes(*expanded.to_octomap()), test::octomap_ot_bytes(*reference));
+}
+
+TEST(OctomapBridge, TreeBelowOneChildOfTheRootCopiesOnManyThreads) {
+  // Every point in one octant: the root has one child and the tree is a chain of single
+  // children down to where it branches, so all copy tasks fill one arena. Half the updates
+  // are lazy, leaving inner nodes that do not hold the max of their children.
+  octomap::OcTree source(0.1);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate_m(20.0, 26.0);
+  for (int i = 0; i < 100'000; ++i)
+    source.updateNode(octomap::point3d(coordinate_m(random), coordinate_m(random), coordinate_m(random) / 4),
+                      i % 3 != 0, /*lazy_eval=*/i % 2 == 0);
+  int root_children = 0;
+  for (unsigned i = 0; i < 8; ++i) root_children += source.nodeChildExists(source.getRoot(), i) ? 1 : 0;
+  ASSERT_EQ(root_children, 1);
+  ASSERT_GT(source.size(), 50'000u);  // 0.4 m cells: about 900 nodes, the copy runs in tasks
+  const Octree one = from_octomap_on(1, source);
+  for (int threads : {2, 5}) {
+    const Octree copy = from_octomap_on(threads, source);
+    EXPECT_EQ(copy.node_count(), source.size());
+    EXPECT_EQ(copy.leaf_count(), source.getNumLeafNodes());
+    EXPECT_EQ(test::octomap_ot_bytes(*copy.to_octomap()), test::octomap_ot_bytes(source));
+    EXPECT_TRUE(copy == one);
+    EXPECT_LE(copy.memory_bytes(), one.memory_bytes() + unused_run_bytes(threads));
+  }
+}
+
+TEST(OctomapBridge, SmallTreeKeepsASmallChunk) {
+  octomap::OcTree source(0.1);
+  for (int i = 0; i < 20; ++i) source.updateNode(octomap::point3d(0.3 * i, -0.2 * i, 0.1 * i), true);
+  const Octree copy = from_octomap_on(2, source);
+  EXPECT_EQ(test::octomap_ot_bytes(*copy.to_octomap()), test::octomap_ot_bytes(source));
+  // A chunk reserved whole (2 MiB) for each of the 8 subtrees while copying, then fitted.
+  EXPECT_LT(copy.memory_bytes(), 256u << 10);
 }
 
 TEST(OctomapBridge, EmptyAndRootOnlyTrees) {
