@@ -146,7 +146,9 @@ uint32_t copy_children_from_octomap(const OcNode* from, ArenaFill& fill, int thr
     if (!((mask >> i) & 1)) continue;
     const auto* kid = static_cast<const OcNode*>(kids[i]);
     const float log_odds = kid->getLogOdds();
-    block.nodes[i] = Node{log_odds, copy_children_from_octomap(kid, fill, thread)};
+    // Most nodes are leaves: no call for them.
+    const uint32_t grandkids = children_of(kid) == nullptr ? kNoChildren : copy_children_from_octomap(kid, fill, thread);
+    block.nodes[i] = Node{log_odds, grandkids};
   }
   return block.index;
 }
