@@ -35,6 +35,39 @@ inline void advise_huge_pages(void* data, std::size_t bytes) {
 #endif
 }
 
+/// `bytes` of zeroed memory that starts on a huge page and is advised for them. Mapped, not
+/// taken from malloc: glibc gives a freed block's pages back (the main heap is trimmed) or
+/// grows and shrinks a thread's heap around it (mprotect, then madvise), and a tree whose
+/// chunks were allocated by TBB workers spent more time in those calls than in copying
+/// (from_octomap on 2 threads: 40-58 ms of system time a copy, against 3 ms on 1).
+inline void* map_huge_pages(std::size_t bytes) {
+#if defined(MADV_HUGEPAGE)
+  constexpr std::size_t kPageBytes = 4096;
+  const std::size_t mapped = (bytes + kPageBytes - 1) & ~(kPageBytes - 1);
+  const std::size_t span = mapped + kHugePageBytes;  // room to start on a huge page
+  void* raw = mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (raw == MAP_FAILED) throw std::bad_alloc();
+  const auto begin = reinterpret_cast<std::uintptr_t>(raw);
+  const std::uintptr_t first = (begin + kHugePageBytes - 1) & ~(kHugePageBytes - 1);
+  if (first > begin) munmap(raw, first - begin);
+  if (begin + span > first + mapped) munmap(reinterpret_cast<void*>(first + mapped), begin + span - first - mapped);
+  void* data = reinterpret_cast<void*>(first);
+  advise_huge_pages(data, bytes);
+  return data;
+#else
+  return ::operator new(bytes, std::align_val_t(kHugePageBytes));
+#endif
+}
+
+inline void unmap_huge_pages(void* data, std::size_t bytes) {
+#if defined(MADV_HUGEPAGE)
+  munmap(data, bytes);
+#else
+  (void)bytes;
+  ::operator delete(data, std::align_val_t(kHugePageBytes));
+#endif
+}
+
 /// Gives `v` room for `count` elements, in memory advised for huge pages when it is large.
 template <class T>
 void reserve_with_huge_pages(std::vector<T>& v, std::size_t count) {
@@ -46,8 +79,8 @@ void reserve_with_huge_pages(std::vector<T>& v, std::size_t count) {
   v.swap(fresh);
 }
 
-/// std::allocator, except that blocks of a huge page or more start on a huge page and are
-/// advised for them, so a block of whole huge pages is all huge pages.
+/// std::allocator, except that blocks of a huge page or more are mapped by themselves
+/// (map_huge_pages), so a block of whole huge pages is all huge pages.
 template <class T>
 struct HugePageAllocator {
   using value_type = T;
@@ -59,13 +92,11 @@ struct HugePageAllocator {
   T* allocate(std::size_t count) {
     const std::size_t bytes = count * sizeof(T);
     if (bytes < kHugePageBytes) return std::allocator<T>().allocate(count);
-    void* data = ::operator new(bytes, std::align_val_t(kHugePageBytes));
-    advise_huge_pages(data, bytes);
-    return static_cast<T*>(data);
+    return static_cast<T*>(map_huge_pages(bytes));
   }
   void deallocate(T* data, std::size_t count) {
     if (count * sizeof(T) < kHugePageBytes) return std::allocator<T>().deallocate(data, count);
-    ::operator delete(data, std::align_val_t(kHugePageBytes));
+    unmap_huge_pages(data, count * sizeof(T));
   }
   /// Sizing a vector writes nothing: the octree's chunks are resized to nodes already
   /// written (ArenaFill) or about to be (Arena::allocate_block).
