@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Conversion to and from octomap::OcTree, node for node. Both directions walk the two
-// trees' nodes directly and in parallel per subtree: OctoMap's own way in (its .ot stream
-// reader) costs a stream read and a counted insert per node.
+// trees' nodes directly, in parallel tasks taken where the tree branches: OctoMap's own
+// way in (its .ot stream reader) costs a stream read and a counted insert per node.
 #include "core/arena_fill.hpp"
 #include "core/octree_storage.hpp"
 
@@ -41,8 +41,9 @@ OcChildren children_of(const OcNode* node) { return node->*kChildren; }
 // down to the level where the mapped box splits), so parallel tasks are taken where the
 // tree branches: the first level that has at least this many nodes.
 constexpr std::size_t kMinTasks = 64;
-// Copying from OctoMap splits finer: its subtrees are copied in about the time it takes to
-// read their nodes, so the threads must end together.
+// Copying from OctoMap splits finer: the last task to end decides the time. The Ouster
+// 0.1 m map's first level of 64 nodes has 190, the largest with 3.2 % of the nodes; its
+// first of 512 has 874, the largest with 0.46 %.
 constexpr std::size_t kMinFromOctomapTasks = 512;
 
 // ---- octoray -> OctoMap
@@ -212,7 +213,7 @@ Octree Octree::from_octomap(const octomap::OcTree& source) {
   if (source.getRoot() == nullptr) return tree;
   detail::OctreeStorage& impl = *tree.impl_;
   // The threads share each root subtree's arena, so that the work splits where the tree
-  // branches, not by the root's 8 subtrees (one of which may hold half the nodes).
+  // branches, not by the root's 8 subtrees (the largest holds 27 % of the Ouster map).
   const int threads = tbb::this_task_arena::max_concurrency();
   std::deque<ArenaFill> fills;  // not movable: each holds a lock
   for (int i = 0; i < 8; ++i) fills.emplace_back(impl.arenas[i], threads);
