@@ -57,13 +57,15 @@ struct RayWalk {
 
 enum class RayStart { dropped, empty, walk };
 
-/// computeRayKeys up to its loop: `dropped` when the origin or the end lies outside the
-/// key range (OctoMap then drops the whole ray), `empty` when both share a voxel, else the
-/// walk, whose origin voxel is the ray's first free key.
-[[gnu::always_inline]] inline RayStart start_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
-                                                 const TraversalParams& tp, RayWalk& walk) {
-  const auto key_origin = point_to_key(origin, tp.inverse_resolution);
-  const auto key_end = point_to_key(end, tp.inverse_resolution);
+/// computeRayKeys up to its loop, given the keys of `origin` and `end` (nothing where one is
+/// outside the key range): `dropped` when one is (OctoMap then drops the whole ray), `empty`
+/// when both share a voxel, else the walk, whose origin voxel is the ray's first free key.
+/// The keys are arguments because a scan's rays share the origin's key, and a ray that ends
+/// at its point has the point's key: a caller that needs them too computes each once.
+[[gnu::always_inline]] inline RayStart start_ray_with_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
+                                                           const std::optional<Key>& key_origin,
+                                                           const std::optional<Key>& key_end,
+                                                           const TraversalParams& tp, RayWalk& walk) {
   if (!key_origin || !key_end) return RayStart::dropped;
   if (*key_origin == *key_end) return RayStart::empty;
 
@@ -86,6 +88,13 @@ enum class RayStart { dropped, empty, walk };
     }
   }
   return RayStart::walk;
+}
+
+/// start_ray_with_keys with the keys computed here, as computeRayKeys does.
+[[gnu::always_inline]] inline RayStart start_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& end,
+                                                 const TraversalParams& tp, RayWalk& walk) {
+  return start_ray_with_keys(origin, end, point_to_key(origin, tp.inverse_resolution),
+                             point_to_key(end, tp.inverse_resolution), tp, walk);
 }
 
 /// computeRayKeys' loop: `emit_free(key)` for each voxel after the origin's.

@@ -41,7 +41,11 @@ class PointFeed {
  public:
   PointFeed(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points, const TraversalParams& params,
             RayCounters& run)
-      : origin_(origin), points_(points), params_(params), run_(run) {}
+      : origin_(origin),
+        origin_key_(point_to_key(origin, params.inverse_resolution)),
+        points_(points),
+        params_(params),
+        run_(run) {}
 
   /// Loads the next ray that has a walk into `lane`, emitting its origin voxel and occupied
   /// endpoint through `cursor`; false when the points are used up. Compiled for AVX2 as
@@ -55,13 +59,16 @@ class PointFeed {
       }
       ++run_.rays;
       const RayEnd ray = ray_end(origin_, point, params_);
+      // A hit ray ends at its point: its end key is the occupied key.
+      const std::optional<Key> end_key = point_to_key(ray.end, params_.inverse_resolution);
       RayWalk walk;
-      const RayStart start = start_ray(origin_, ray.end, params_, walk);
+      const RayStart start = start_ray_with_keys(origin_, ray.end, origin_key_, end_key, params_, walk);
       if (start == RayStart::dropped) ++run_.dropped_rays;
-      if (ray.hit)
-        if (const auto key = point_to_key(point, params_.inverse_resolution)) cursor.add_occupied(*key);
+      if (ray.hit && end_key) cursor.add_occupied(*end_key);
       if (start != RayStart::walk) continue;
-      cursor.add_free(Key{walk.key[0], walk.key[1], walk.key[2]});
+      // Every walk's first free key is the origin's: a set needs it once.
+      if (!origin_added_) cursor.add_free(*origin_key_);
+      origin_added_ = true;
       ++run_.ray_steps;
       for (int axis = 0; axis < 3; ++axis) {
         state.t[axis][lane] = walk.t_max[axis];
@@ -80,10 +87,12 @@ class PointFeed {
 
  private:
   const Eigen::Vector3f& origin_;
+  const std::optional<Key> origin_key_;
   std::span<const Eigen::Vector3f> points_;
   const TraversalParams& params_;
   RayCounters& run_;
   std::size_t next_ = 0;
+  bool origin_added_ = false;
 };
 
 /// The lanes in registers.
