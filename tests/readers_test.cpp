@@ -96,7 +96,9 @@ TEST(GraphReader, StreamsOusterScansLikeGraph2tree) {
 
 // The reader's inlined pose against liboctomath's own Pose6D::transform, bit for bit, on
 // poses and points no real log has: signed zeros, NaN, infinities, denormals, huge values,
-// and quaternions that are not normalised.
+// and quaternions that are not normalised. A NaN only has to be a NaN: which operand's NaN
+// an operation returns (its sign) follows the operand order a compiler picks for a + b or
+// a * b, and a non-finite point is skipped by mapping either way.
 TEST(GraphReader, InlinedPoseEqualsOctomathBitForBit) {
   const float inf = std::numeric_limits<float>::infinity();
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -124,8 +126,12 @@ TEST(GraphReader, InlinedPoseEqualsOctomathBitForBit) {
                                                           specials[special(random)])
                                         : Eigen::Vector3f(coordinate(random), coordinate(random), coordinate(random));
       const octomath::Vector3 expected = pose.transform(octomath::Vector3(p.x(), p.y(), p.z()));
-      ASSERT_EQ(bits(inlined.transform(p)), bits(Eigen::Vector3f(expected.x(), expected.y(), expected.z())))
-          << "pose " << pose << ", point " << p.transpose();
+      const Eigen::Vector3f actual = inlined.transform(p);
+      for (int axis = 0; axis < 3; ++axis) {
+        if (std::isnan(actual[axis]) && std::isnan(expected(axis))) continue;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(actual[axis]), std::bit_cast<std::uint32_t>(expected(axis)))
+            << "axis " << axis << ", pose " << pose << ", point " << p.transpose();
+      }
       ++compared;
     }
   }
