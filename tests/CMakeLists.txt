@@ -24,6 +24,7 @@ octoray_add_test(tree_writer_test tree_writer_test.cpp)
 octoray_add_test(ray_lanes_test ray_lanes_test.cpp)
 octoray_add_test(readers_test readers_test.cpp)
 octoray_add_test(reader_errors_test reader_errors_test.cpp)
+octoray_add_test(read_ahead_test read_ahead_test.cpp)
 octoray_add_test(tree_file_errors_test tree_file_errors_test.cpp)
 octoray_add_test(scan_memory_test scan_memory_test.cpp)
 

@@ -76,7 +76,7 @@ std::uint64_t insert_inputs(const MapArgs& args, const MapStart& start, MlsOutpu
   std::uint64_t scans_total = 0;
   for (std::size_t input = 0; input < args.inputs.size() && !stop.signal(); ++input) {
     auto read_start = std::chrono::steady_clock::now();
-    const auto source = open_scan_source(args.inputs[input], options);
+    const auto source = read_ahead(open_scan_source(args.inputs[input], options));
     const auto scans_in_input = source->size_hint();
     std::size_t scans_done = 0;
     while (!stop.signal()) {

@@ -50,7 +50,7 @@ void print_map_summary(std::ostream& out, const Mapper& mapper, const MapTimes& 
   out << "octoray map: " << output.string() << " (resolution " << tree.resolution_m() << " m, backend "
       << to_string(mapper.backend()) << ")\n";
   print_insert_counts(out, stats);
-  summary_time_row(out, "time read", times.read_s);
+  summary_time_row(out, "time read", times.read_s, "  (waiting for the reader, which reads ahead)");
   summary_time_row(out, "time traverse", stats.traverse_s, "  (stages 1-2: rays, dedup)");
   summary_time_row(out, "time merge", stats.merge_s, "  (stage 3: octree update, prune)");
   summary_time_row(out, "time write", times.write_s);

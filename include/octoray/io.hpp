@@ -69,4 +69,9 @@ struct ScanSourceOptions {
 std::unique_ptr<ScanSource> open_scan_source(const std::filesystem::path& path,
                                              const ScanSourceOptions& options = {});
 
+/// @brief `source` read one scan ahead on a thread of its own, so that reading the next
+/// scan overlaps mapping this one. The scans and errors come out as `source` gives them,
+/// an error only once the scans before it were taken; `source` is used by that thread only.
+std::unique_ptr<ScanSource> read_ahead(std::unique_ptr<ScanSource> source);
+
 }  // namespace octoray

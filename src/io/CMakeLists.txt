@@ -14,6 +14,7 @@ target_sources(octoray PRIVATE
   point_cloud_map.cpp
   png_file.cpp
   pose_files.cpp
+  read_ahead.cpp
   scan_memory.cpp
   scan_source.cpp
   text_numbers.cpp
