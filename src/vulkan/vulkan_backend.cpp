@@ -5,9 +5,33 @@
 #include "vulkan/instance.hpp"
 #include "vulkan/physical_device.hpp"
 
+#include <filesystem>
+#include <string_view>
+
 namespace octoray::detail {
 
 namespace {
+
+bool has_entry_starting_with(const char* folder, std::string_view prefix) {
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(folder, error), end; !error && it != end; it.increment(error))
+    if (it->path().filename().string().starts_with(prefix)) return true;
+  return false;
+}
+
+/// Whether the system shows a GPU's device node, which every Vulkan GPU driver on Linux
+/// opens (Mesa's /dev/dri/renderD*, NVIDIA's /dev/nvidia*, WSL's /dev/dxg). Without one,
+/// auto need not load the drivers to learn that only CPU implementations are left: the
+/// loader loads them all, lavapipe with LLVM, 0.05 s of CPU and 47 MiB in every run.
+bool gpu_device_node_present() {
+#if defined(__linux__)
+  std::error_code error;
+  return std::filesystem::exists("/dev/dxg", error) || has_entry_starting_with("/dev/dri", "renderD") ||
+         has_entry_starting_with("/dev", "nvidia");
+#else
+  return true;  // no such rule known: ask the drivers
+#endif
+}
 
 struct VulkanProbe {
   std::vector<ComputeDevice> devices;
@@ -49,6 +73,7 @@ std::string vulkan_unavailable_reason() {
 }
 
 AutoOffer vulkan_auto_offer() {
+  if (!gpu_device_node_present()) return {false, "no Vulkan GPU: no GPU device node in /dev"};
   if (const ComputeDevice* gpu = usable_gpu()) return {true, "on " + gpu->name};
   const std::string why = vulkan_unavailable_reason();
   return {false, "no Vulkan GPU: " + (why.empty() ? "only CPU implementations of Vulkan" : why)};
