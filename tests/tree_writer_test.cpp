@@ -12,6 +12,7 @@
 #include <octomap/OcTree.h>
 
 #include <random>
+#include <vector>
 
 namespace octoray {
 namespace {
@@ -19,9 +20,7 @@ namespace {
 /// Aligned cubes of 1-8 voxels, each set to one of a few log-odds (two of them occupied,
 /// two free), with holes: OctoMap prunes equal cubes on insertion, so the tree holds
 /// pruned leaves of different values at several depths.
-std::unique_ptr<octomap::OcTree> blocky_tree(unsigned seed) {
-  auto tree = std::make_unique<octomap::OcTree>(0.1);
-  std::mt19937 rng(seed);
+void add_blocks(octomap::OcTree& tree, std::mt19937& rng, int offset) {
   const float values[] = {-1.5f, -0.25f, 0.5f, 2.0f};
   const int region = 32;  // voxels a side
   for (int cube = 0; cube < 160; ++cube) {
@@ -33,11 +32,20 @@ std::unique_ptr<octomap::OcTree> blocky_tree(unsigned seed) {
     for (int x = x0; x < x0 + edge; ++x)
       for (int y = y0; y < y0 + edge; ++y)
         for (int z = z0; z < z0 + edge; ++z) {
-          const octomap::OcTreeKey key(static_cast<uint16_t>(32768 + x), static_cast<uint16_t>(32768 + y),
-                                       static_cast<uint16_t>(32768 + z));
-          tree->setNodeValue(key, value);
+          const octomap::OcTreeKey key(static_cast<uint16_t>(32768 + offset + x),
+                                       static_cast<uint16_t>(32768 + offset + y),
+                                       static_cast<uint16_t>(32768 + offset + z));
+          tree.setNodeValue(key, value);
         }
   }
+}
+
+/// Several such regions, `offsets` voxels from the key range's centre: the writer walks
+/// the subtrees below depth 3 in parallel, and far apart regions lie in different ones.
+std::unique_ptr<octomap::OcTree> blocky_tree(unsigned seed, const std::vector<int>& offsets = {0}) {
+  auto tree = std::make_unique<octomap::OcTree>(0.1);
+  std::mt19937 rng(seed);
+  for (const int offset : offsets) add_blocks(*tree, rng, offset);
   return tree;
 }
 
@@ -52,6 +60,18 @@ TEST(TreeWriter, BtAndOtBytesEqualOctoMapsOnBlockyTrees) {
     write_ot(tree, ot);
     EXPECT_TRUE(test::read_file_bytes(bt.string()) == test::octomap_bt_bytes(*reference)) << "seed " << seed;
     EXPECT_TRUE(test::read_file_bytes(ot.string()) == test::octomap_ot_bytes(*reference)) << "seed " << seed;
+  }
+}
+
+TEST(TreeWriter, BtBytesEqualOctoMapsAcrossManySubtrees) {
+  const test::ScratchDir dir;
+  // Offsets on both sides of the centre and of the depth-3 borders (2^13 voxels apart).
+  const std::vector<int> offsets = {-30000, -8200, -8180, -40, 0, 8170, 16384, 30000};
+  for (unsigned seed = 0; seed < 6; ++seed) {
+    const auto reference = blocky_tree(seed, offsets);
+    const auto bt = dir.path() / "t.bt";
+    write_bt(Octree::from_octomap(*reference), bt);
+    EXPECT_TRUE(test::read_file_bytes(bt.string()) == test::octomap_bt_bytes(*reference)) << "seed " << seed;
   }
 }
 
