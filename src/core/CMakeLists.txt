@@ -5,6 +5,7 @@ target_sources(octoray PRIVATE
   config.cpp
   key_collector.cpp
   leaf_range.cpp
+  lane_feed.cpp
   ray_lanes.cpp
   mapper.cpp
   node_update.cpp
