@@ -71,8 +71,7 @@ FedRays feed_lanes(const Eigen::Vector3f& origin, const std::vector<Eigen::Vecto
                    const TraversalParams& params) {
   FedRays fed;
   KeyCollector collector;
-  KeyCollector::Cursor cursor(collector);
-  LaneFeed feed(origin, points, params, fed.counters, cursor);
+  LaneFeed feed(origin, points, params, fed.counters, collector);
   do {
     feed.fill();
     const ReadyWalks& w = feed.walks;

@@ -14,6 +14,27 @@
 
 namespace octoray::detail {
 
+/// Where a key's bit lies in its brick's bitset: the word's byte offset and the bit.
+struct BrickBits {
+  __m256i word_offset;
+  __m256i bit;
+};
+
+/// BrickBits of four keys (16-bit fields x, y, z of a 64-bit lane): KeyCollector's Morton
+/// index inside the brick, each field's low 3 bits spread to every third bit (a byte
+/// shuffle), then x, y, z interleaved as morton_code does.
+[[gnu::target("avx2")]] inline BrickBits brick_bits(__m256i key) {
+  const __m256i spread_table = _mm256_setr_epi8(0, 1, 8, 9, 64, 65, 72, 73, 0, 0, 0, 0, 0, 0, 0, 0,  //
+                                                0, 1, 8, 9, 64, 65, 72, 73, 0, 0, 0, 0, 0, 0, 0, 0);
+  const __m256i spread =
+      _mm256_shuffle_epi8(spread_table, _mm256_and_si256(key, _mm256_set1_epi64x(0x0000000700070007)));
+  const __m256i morton = _mm256_and_si256(
+      _mm256_or_si256(spread, _mm256_or_si256(_mm256_srli_epi64(spread, 15), _mm256_srli_epi64(spread, 30))),
+      _mm256_set1_epi64x(0x1FF));
+  return {_mm256_and_si256(_mm256_srli_epi64(morton, 3), _mm256_set1_epi64x(0x38)),
+          _mm256_sllv_epi64(_mm256_set1_epi64x(1), _mm256_and_si256(morton, _mm256_set1_epi64x(63)))};
+}
+
 class LaneBricks {
   // A slot's Brick* is taken as the address of the brick's free words.
   static_assert(offsetof(KeyCollector::Brick, free_bits) == 0);
@@ -34,18 +55,10 @@ class LaneBricks {
     const __m256i moved = _mm256_andnot_si256(_mm256_cmpeq_epi64(brick, brick_key_), emit_lanes);
     enter_bricks(brick, moved);
 
-    // The Morton index inside the brick: each field's low 3 bits spread to every third bit
-    // (a byte shuffle), then x, y, z interleaved as morton_code does.
-    const __m256i spread_table = _mm256_setr_epi8(0, 1, 8, 9, 64, 65, 72, 73, 0, 0, 0, 0, 0, 0, 0, 0,  //
-                                                  0, 1, 8, 9, 64, 65, 72, 73, 0, 0, 0, 0, 0, 0, 0, 0);
-    const __m256i spread =
-        _mm256_shuffle_epi8(spread_table, _mm256_and_si256(key, _mm256_set1_epi64x(0x0000000700070007)));
-    const __m256i morton = _mm256_and_si256(
-        _mm256_or_si256(spread, _mm256_or_si256(_mm256_srli_epi64(spread, 15), _mm256_srli_epi64(spread, 30))),
-        _mm256_set1_epi64x(0x1FF));
-    const __m256i word_offset = _mm256_and_si256(_mm256_srli_epi64(morton, 3), _mm256_set1_epi64x(0x38));
-    const __m256i bit = _mm256_sllv_epi64(_mm256_set1_epi64x(1), _mm256_and_si256(morton, _mm256_set1_epi64x(63)));
-    const __m256i address = _mm256_blendv_epi8(sink_address_, _mm256_add_epi64(free_bits_, word_offset), emit_lanes);
+    const BrickBits bits_of_key = brick_bits(key);
+    const __m256i address =
+        _mm256_blendv_epi8(sink_address_, _mm256_add_epi64(free_bits_, bits_of_key.word_offset), emit_lanes);
+    const __m256i bit = bits_of_key.bit;
 
     alignas(32) uint64_t addresses[kLanes];
     alignas(32) uint64_t bits[kLanes];

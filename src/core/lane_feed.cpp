@@ -6,6 +6,8 @@
 // norm ray_end took: only a cut ray takes a second norm.
 #include "core/lane_feed.hpp"
 
+#include "core/lane_bricks.hpp"
+
 #include <immintrin.h>
 
 #include <algorithm>
@@ -77,6 +79,26 @@ struct AxisKeys {
   store_compressed(static_cast<void*>(out), _mm256_castpd_si256(value), mask);
 }
 
+/// Sets the occupied bit of each key (16-bit fields x, y, z) of the lanes set in `lanes`.
+/// Brick and bit in registers, as LaneBricks finds a free key's; a scan's consecutive
+/// points mostly share a brick, `last` remembers it.
+template <class LastBrick>
+[[gnu::target("avx2")]] void add_occupied(KeyCollector& collector, LastBrick& last, __m256i key, int lanes) {
+  alignas(32) uint64_t brick[4], word_offset[4], bit[4];
+  const BrickBits bits = brick_bits(key);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(brick), _mm256_srli_epi16(key, 3));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(word_offset), bits.word_offset);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(bit), bits.bit);
+  for (int lane = 0; lane < 4; ++lane) {
+    if (!((lanes >> lane) & 1)) continue;
+    if (brick[lane] != last.packed) {
+      last.words = collector.brick_at(brick[lane]).occupied_bits;
+      last.packed = brick[lane];
+    }
+    last.words[word_offset[lane] / sizeof(uint64_t)] |= bit[lane];
+  }
+}
+
 uint64_t pack_key(const Key& key) {
   return uint64_t{key.x} | (uint64_t{key.y} << 16) | (uint64_t{key.z} << 32);
 }
@@ -84,14 +106,14 @@ uint64_t pack_key(const Key& key) {
 }  // namespace
 
 LaneFeed::LaneFeed(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
-                   const TraversalParams& params, RayCounters& run, KeyCollector::Cursor& cursor)
+                   const TraversalParams& params, RayCounters& run, KeyCollector& collector)
     : walks{},
       origin_(origin),
       origin_key_(point_to_key(origin, params.inverse_resolution)),
       points_(points),
       params_(params),
       run_(run),
-      cursor_(cursor),
+      collector_(collector),
       border_offset_{} {
   if (origin_key_) set_border_offsets(*origin_key_);
 }
@@ -206,17 +228,10 @@ void LaneFeed::fill() {
   run_.rays += static_cast<uint64_t>(std::popcount(static_cast<unsigned>(finite_bits)));
   run_.non_finite_points += static_cast<uint64_t>(point_count - std::popcount(static_cast<unsigned>(finite_bits)));
   run_.dropped_rays += static_cast<uint64_t>(std::popcount(static_cast<unsigned>(dropped_bits)));
-  if (occupied_bits != 0) {
-    alignas(16) uint32_t keys[3][4];
-    for (int axis = 0; axis < 3; ++axis) _mm_store_si128(reinterpret_cast<__m128i*>(keys[axis]), end_key[axis].key);
-    for (int lane = 0; lane < 4; ++lane)
-      if ((occupied_bits >> lane) & 1)
-        cursor_.add_occupied(Key{static_cast<uint16_t>(keys[0][lane]), static_cast<uint16_t>(keys[1][lane]),
-                                 static_cast<uint16_t>(keys[2][lane])});
-  }
+  if (occupied_bits != 0) add_occupied(collector_, occupied_brick_, target, occupied_bits);
   if (walk_bits == 0) return;
   // Every walk's first free key is the origin's: a set needs it once.
-  if (!origin_added_) cursor_.add_free(*origin_key_);
+  if (!origin_added_) collector_.add_free(*origin_key_);
   origin_added_ = true;
 
   // start_ray_with_keys: the unit direction, each axis's step, t_max and t_delta.

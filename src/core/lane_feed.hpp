@@ -36,11 +36,11 @@ struct ReadyWalks {
 
 /// Sets up the rays of `points` from `origin` into `walks`, in point order; counts points,
 /// rays, drops and each walk's first step (its origin voxel) as trace_points does, and adds
-/// hit rays' occupied keys and the origin's free key (once) through `cursor`.
+/// hit rays' occupied keys and the origin's free key (once) to `collector`.
 class LaneFeed {
  public:
   LaneFeed(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points, const TraversalParams& params,
-           RayCounters& run, KeyCollector::Cursor& cursor);
+           RayCounters& run, KeyCollector& collector);
 
   /// Moves the walks not yet taken to the front, then sets up rays until the buffer is
   /// full or the points are used up. Leaves walks.active 0 past the last walk.
@@ -65,7 +65,12 @@ class LaneFeed {
   std::span<const Eigen::Vector3f> points_;
   const TraversalParams& params_;
   RayCounters& run_;
-  KeyCollector::Cursor& cursor_;
+  KeyCollector& collector_;
+  /// The brick of the last occupied key.
+  struct OccupiedBrick {
+    uint64_t packed = ~uint64_t{0};  ///< packed brick coordinates
+    uint64_t* words = nullptr;       ///< its occupied bits
+  } occupied_brick_;
   /// Per axis, voxel border minus origin for a positive and a negative step: the
   /// specification's (key_to_coord + (float)(step * res * 0.5)) - origin, the same for all
   /// of a scan's rays.

@@ -90,8 +90,7 @@ struct Lanes {
                                         const TraversalParams& params, KeyCollector& collector,
                                         RayCounters& counters) {
   RayCounters run;
-  KeyCollector::Cursor ray_ends(collector);
-  LaneFeed feed(origin, points, params, run, ray_ends);
+  LaneFeed feed(origin, points, params, run, collector);
   LaneBricks steps(collector);
   Lanes v{};
   take_walks(v, feed, _mm256_set1_epi64x(-1));
