@@ -110,6 +110,7 @@ LaneFeed::LaneFeed(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3
     : walks{},
       origin_(origin),
       origin_key_(point_to_key(origin, params.inverse_resolution)),
+      origin_packed_(origin_key_ ? pack_key(*origin_key_) : 0),
       points_(points),
       params_(params),
       run_(run),
@@ -216,10 +217,9 @@ void LaneFeed::fill() {
   const __m256i wide_z = _mm256_cvtepu32_epi64(end_key[2].key);
   const __m256i target =
       _mm256_or_si256(_mm256_or_si256(wide_x, _mm256_slli_epi64(wide_y, 16)), _mm256_slli_epi64(wide_z, 32));
-  const uint64_t origin_packed = origin_key_ ? pack_key(*origin_key_) : 0;
   const __m256d keys_in_range = origin_key_ ? end_in_range : _mm256_setzero_pd();
   const __m256d empty = _mm256_castsi256_pd(
-      _mm256_cmpeq_epi64(target, _mm256_set1_epi64x(static_cast<long long>(origin_packed))));
+      _mm256_cmpeq_epi64(target, _mm256_set1_epi64x(static_cast<long long>(origin_packed_))));
   const int finite_bits = _mm256_movemask_pd(finite_wide);
   const int dropped_bits = finite_bits & ~_mm256_movemask_pd(keys_in_range);
   const int walk_bits = finite_bits & _mm256_movemask_pd(_mm256_andnot_pd(empty, keys_in_range));
@@ -239,6 +239,8 @@ void LaneFeed::fill() {
   const __m256d max = _mm256_set1_pd(std::numeric_limits<double>::max());
   const __m256d resolution = _mm256_set1_pd(params_.resolution_m);
   const __m256d magnitude_wide = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+  // A local: the compiler cannot tell the stores into walks from count_.
+  const std::size_t at = count_;
   for (int axis = 0; axis < 3; ++axis) {
     const __m128 unit = _mm_div_ps(direction[axis], length);
     const __m256d forward = widen_mask(_mm_cmp_ps(unit, _mm_setzero_ps(), _CMP_GT_OQ));
@@ -253,18 +255,18 @@ void LaneFeed::fill() {
     const __m256i step = _mm256_or_si256(
         _mm256_and_si256(_mm256_castpd_si256(forward), _mm256_set1_epi64x(1ll << (16 * axis))),
         _mm256_and_si256(_mm256_castpd_si256(backward), _mm256_set1_epi64x(0xFFFFll << (16 * axis))));
-    store_compressed(walks.t_max[axis] + count_, t_max, walk_bits);
-    store_compressed(walks.t_delta[axis] + count_, t_delta, walk_bits);
-    store_compressed(walks.step[axis] + count_, step, walk_bits);
+    store_compressed(walks.t_max[axis] + at, t_max, walk_bits);
+    store_compressed(walks.t_delta[axis] + at, t_delta, walk_bits);
+    store_compressed(walks.step[axis] + at, step, walk_bits);
   }
-  store_compressed(walks.length + count_, _mm256_cvtps_pd(length), walk_bits);
-  store_compressed(walks.target + count_, target, walk_bits);
+  store_compressed(walks.length + at, _mm256_cvtps_pd(length), walk_bits);
+  store_compressed(walks.target + at, target, walk_bits);
   const __m256i all_ones = _mm256_set1_epi64x(-1);
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(walks.key + count_),
-                      _mm256_set1_epi64x(static_cast<long long>(origin_packed)));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(walks.active + count_), all_ones);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(walks.key + at),
+                      _mm256_set1_epi64x(static_cast<long long>(origin_packed_)));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(walks.active + at), all_ones);
   const int walk_count = std::popcount(static_cast<unsigned>(walk_bits));
-  count_ += static_cast<std::size_t>(walk_count);
+  count_ = at + static_cast<std::size_t>(walk_count);
   run_.ray_steps += static_cast<uint64_t>(walk_count);
 }
 

@@ -62,6 +62,7 @@ class LaneFeed {
 
   const Eigen::Vector3f origin_;
   const std::optional<Key> origin_key_;
+  const uint64_t origin_packed_;  ///< the origin's key as the walks hold keys
   std::span<const Eigen::Vector3f> points_;
   const TraversalParams& params_;
   RayCounters& run_;
