@@ -11,7 +11,7 @@ namespace octoray::cli {
 
 /// Wall-clock seconds of the parts of a map run that InsertStats does not time.
 struct MapTimes {
-  double read_s = 0.0;   ///< reading and posing scans
+  double read_s = 0.0;   ///< waiting for scans to be read and posed (the reader reads ahead)
   double write_s = 0.0;  ///< writing the output file
   double total_s = 0.0;  ///< the whole command
 };
