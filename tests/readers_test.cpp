@@ -117,25 +117,36 @@ TEST(GraphReader, InlinedPoseEqualsOctomathBitForBit) {
     poses.emplace_back(coordinate(random), coordinate(random), coordinate(random), angle(random), angle(random),
                        angle(random));
 
+  const auto expect_same = [](const Eigen::Vector3f& actual, const octomath::Vector3& expected, const char* how,
+                               const octomath::Pose6D& pose, const Eigen::Vector3f& p) {
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::isnan(actual[axis]) && std::isnan(expected(axis))) continue;
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(actual[axis]), std::bit_cast<std::uint32_t>(expected(axis)))
+          << how << ", axis " << axis << ", pose " << pose << ", point " << p.transpose();
+    }
+  };
   std::size_t compared = 0;
   for (const octomath::Pose6D& pose : poses) {
     const detail::OctomathPose inlined(pose);
-    for (int i = 0; i < 300; ++i) {
+    // 301 points: transform_all's groups of eight and its tail of five.
+    std::vector<Eigen::Vector3f> points;
+    for (int i = 0; i < 301; ++i) {
       const bool hostile = i % 3 == 0;
-      const Eigen::Vector3f p = hostile ? Eigen::Vector3f(specials[special(random)], specials[special(random)],
-                                                          specials[special(random)])
-                                        : Eigen::Vector3f(coordinate(random), coordinate(random), coordinate(random));
+      points.push_back(hostile ? Eigen::Vector3f(specials[special(random)], specials[special(random)],
+                                                 specials[special(random)])
+                               : Eigen::Vector3f(coordinate(random), coordinate(random), coordinate(random)));
+    }
+    std::vector<Eigen::Vector3f> all = points;
+    inlined.transform_all(all);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3f& p = points[i];
       const octomath::Vector3 expected = pose.transform(octomath::Vector3(p.x(), p.y(), p.z()));
-      const Eigen::Vector3f actual = inlined.transform(p);
-      for (int axis = 0; axis < 3; ++axis) {
-        if (std::isnan(actual[axis]) && std::isnan(expected(axis))) continue;
-        ASSERT_EQ(std::bit_cast<std::uint32_t>(actual[axis]), std::bit_cast<std::uint32_t>(expected(axis)))
-            << "axis " << axis << ", pose " << pose << ", point " << p.transpose();
-      }
+      expect_same(inlined.transform(p), expected, "transform", pose, p);
+      expect_same(all[i], expected, "transform_all", pose, p);
       ++compared;
     }
   }
-  EXPECT_EQ(compared, poses.size() * 300);
+  EXPECT_EQ(compared, poses.size() * 301);
 }
 
 TEST(GraphReader, StreamsSphericalScanLikeGraph2tree) {

@@ -8,6 +8,7 @@ target_sources(octoray PRIVATE
   kitti_reader.cpp
   npy_file.cpp
   octree_files.cpp
+  octomath_pose.cpp
   octree_png.cpp
   ply_header.cpp
   ply_reader.cpp

@@ -87,14 +87,19 @@ void GraphNodeReader::read_points(std::uint32_t point_count, const std::string& 
     const std::uint64_t chunk_offset = file_.offset();
     buffer_.resize(count * kPointBytes);
     file_.read(buffer_.data(), buffer_.size(), "points of " + node);
+    // Written through a pointer: emplace_back's capacity check kept the loop from being
+    // a plain sequence of loads and conversions.
+    const std::size_t start = points.size();
+    points.resize(start + count);
+    Eigen::Vector3f* out = points.data() + start;
     for (std::uint64_t i = 0; i < count; ++i) {
       const unsigned char* record = buffer_.data() + i * kPointBytes;
       // The message is only built for a bad tag: building it for every point cost as much
       // as decoding the point.
       if (int32_at(record) != 3)
         expect_tag(record, 3, chunk_offset + i * kPointBytes, node + " point " + std::to_string(first + i));
-      points.emplace_back(static_cast<float>(double_at(record + 4)), static_cast<float>(double_at(record + 12)),
-                          static_cast<float>(double_at(record + 20)));
+      out[i] = Eigen::Vector3f(static_cast<float>(double_at(record + 4)), static_cast<float>(double_at(record + 12)),
+                               static_cast<float>(double_at(record + 20)));
     }
   }
 }

@@ -21,7 +21,7 @@ class GraphSource final : public ScanSource {
     scan.points_world = std::move(node->points_sensor);
     // graph2tree: Pointcloud::transform(pose) is this loop over Pose6D::transform.
     const OctomathPose pose(T_world_sensor);
-    for (Eigen::Vector3f& p : scan.points_world) p = pose.transform(p);
+    pose.transform_all(scan.points_world);
     // graph2tree takes the origin through this float round trip, not trans() itself.
     const octomath::Vector3 origin =
         T_world_sensor.transform(T_world_sensor.inv().transform(T_world_sensor.trans()));

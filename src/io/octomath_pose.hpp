@@ -9,6 +9,7 @@
 #include <octomap/math/Pose6D.h>
 
 #include <Eigen/Core>
+#include <span>
 
 namespace octoray::detail {
 
@@ -25,7 +26,13 @@ class OctomathPose {
     return {rotated.x + translation_.x(), rotated.y + translation_.y(), rotated.z + translation_.z()};
   }
 
+  /// transform() of every point, in place: eight points at a time in AVX registers where
+  /// the CPU has AVX2, each lane with transform()'s float operations in its order.
+  void transform_all(std::span<Eigen::Vector3f> points) const;
+
  private:
+  void transform_eights(Eigen::Vector3f* points, std::size_t count) const;
+
   struct Quaternion {
     float u, x, y, z;
   };
