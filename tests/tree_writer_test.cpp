@@ -63,15 +63,18 @@ TEST(TreeWriter, BtAndOtBytesEqualOctoMapsOnBlockyTrees) {
   }
 }
 
-TEST(TreeWriter, BtBytesEqualOctoMapsAcrossManySubtrees) {
+TEST(TreeWriter, BtAndOtBytesEqualOctoMapsAcrossManySubtrees) {
   const test::ScratchDir dir;
   // Offsets on both sides of the centre and of the depth-3 borders (2^13 voxels apart).
   const std::vector<int> offsets = {-30000, -8200, -8180, -40, 0, 8170, 16384, 30000};
   for (unsigned seed = 0; seed < 6; ++seed) {
     const auto reference = blocky_tree(seed, offsets);
-    const auto bt = dir.path() / "t.bt";
-    write_bt(Octree::from_octomap(*reference), bt);
+    const Octree tree = Octree::from_octomap(*reference);
+    const auto bt = dir.path() / "t.bt", ot = dir.path() / "t.ot";
+    write_bt(tree, bt);
+    write_ot(tree, ot);
     EXPECT_TRUE(test::read_file_bytes(bt.string()) == test::octomap_bt_bytes(*reference)) << "seed " << seed;
+    EXPECT_TRUE(test::read_file_bytes(ot.string()) == test::octomap_ot_bytes(*reference)) << "seed " << seed;
   }
 }
 
