@@ -7,6 +7,7 @@
 
 #include "core/huge_pages.hpp"
 #include "core/octree_update.hpp"
+#include "core/walk_key.hpp"
 
 #include <array>
 #include <cstdint>
@@ -54,18 +55,38 @@ class KeyCollector {
     explicit Cursor(KeyCollector& collector) : collector_(collector) {}
     void add_free(const Key& key) { set_bit(brick_for(key).free_bits, key); }
     void add_occupied(const Key& key) { set_bit(brick_for(key).occupied_bits, key); }
+    /// add_free for a ray walk's key: a step costs a compare and a bit, the brick is looked
+    /// up only when the walk enters another.
+    void add_free(const WalkKey& key) {
+      if ((key.fields ^ walk_entry_) & kAboveBrick) {
+        walk_brick_ = &collector_.brick_at(walk_packed_brick(key));
+        walk_entry_ = key.fields;
+      }
+      const unsigned local = kLocalMorton[(key.fields & 7) | ((key.fields >> (WalkKey::kFieldBits - 3)) & 0x38) |
+                                          ((key.fields >> (2 * WalkKey::kFieldBits - 6)) & 0x1C0)];
+      walk_brick_->free_bits[local >> 6] |= uint64_t{1} << (local & 63);
+    }
 
    private:
+    // A walk stays about eight steps in a brick: the key is packed and looked up only
+    // when one of its coordinates differs from the brick's entry key above the low 3 bits.
     Brick& brick_for(const Key& key) {
-      const uint64_t packed = packed_brick(key);
-      if (packed != packed_) {
-        brick_ = &collector_.brick_at(packed);
-        packed_ = packed;
+      if (((key.x ^ entry_x_) | (key.y ^ entry_y_) | (key.z ^ entry_z_)) >> 3) {
+        brick_ = &collector_.brick_at(packed_brick(key));
+        entry_x_ = key.x, entry_y_ = key.y, entry_z_ = key.z;
       }
       return *brick_;
     }
+    /// The bits of a WalkKey's fields above the low 3: its brick.
+    static constexpr uint64_t kAboveBrick = ~((uint64_t{7}) | (uint64_t{7} << WalkKey::kFieldBits) |
+                                              (uint64_t{7} << (2 * WalkKey::kFieldBits)));
+    static uint64_t walk_packed_brick(const WalkKey& key) { return KeyCollector::packed_brick(key.key()); }
     KeyCollector& collector_;
-    uint64_t packed_ = ~uint64_t{0};
+    // A walk's entry key: all ones differ from every WalkKey above its low bits (its top bit is 0).
+    uint64_t walk_entry_ = ~uint64_t{0};
+    Brick* walk_brick_ = nullptr;
+    // 32 bits wide: the initial all ones differ from every 16-bit key above its low bits.
+    uint32_t entry_x_ = ~0u, entry_y_ = ~0u, entry_z_ = ~0u;
     Brick* brick_ = nullptr;
   };
 

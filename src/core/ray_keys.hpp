@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/bbx_limit.hpp"
+#include "core/walk_key.hpp"
 
 #include <octoray/key.hpp>
 
@@ -97,27 +98,37 @@ enum class RayStart { dropped, empty, walk };
                              point_to_key(end, tp.inverse_resolution), tp, walk);
 }
 
-/// computeRayKeys' loop: `emit_free(key)` for each voxel after the origin's.
+/// computeRayKeys' loop: `emit_free(walk_key)` for each voxel after the origin's.
 template <class EmitFree>
 [[gnu::always_inline]] inline void walk_ray(const RayWalk& walk, EmitFree&& emit_free) {
   // The walk in scalars: an array indexed by `dim` would go through memory every step.
-  uint16_t x = walk.key[0], y = walk.key[1], z = walk.key[2];
+  WalkKey key = WalkKey::of(walk.key);
+  const WalkKey target = WalkKey::of(walk.target);
+  const uint64_t step_x = WalkKey::step_of(0, walk.step[0]), step_y = WalkKey::step_of(1, walk.step[1]),
+                 step_z = WalkKey::step_of(2, walk.step[2]);
   double t_x = walk.t_max[0], t_y = walk.t_max[1], t_z = walk.t_max[2];
+  const double length = walk.length;  // OctoMap compares its double tMax with the float length
   while (true) {
-    if (t_x < t_y && t_x < t_z) {
-      x = static_cast<uint16_t>(x + walk.step[0]);
-      t_x += walk.t_delta[0];
-    } else if (!(t_x < t_y) && t_y < t_z) {
-      y = static_cast<uint16_t>(y + walk.step[1]);
+    // OctoMap's choice of dim, its nested ifs: the smallest tMax, ties to the higher axis.
+    if (t_x < t_y) {
+      if (t_x < t_z) {
+        key.fields += step_x;
+        t_x += walk.t_delta[0];
+      } else {
+        key.fields += step_z;
+        t_z += walk.t_delta[2];
+      }
+    } else if (t_y < t_z) {
+      key.fields += step_y;
       t_y += walk.t_delta[1];
     } else {
-      z = static_cast<uint16_t>(z + walk.step[2]);
+      key.fields += step_z;
       t_z += walk.t_delta[2];
     }
-    if (x == walk.target[0] && y == walk.target[1] && z == walk.target[2]) return;
+    if (key == target) return;
     // Rounding can carry the walk past the end voxel: stop once beyond the ray's length.
-    if (std::min(std::min(t_x, t_y), t_z) > walk.length) return;
-    emit_free(Key{x, y, z});
+    if (std::min(std::min(t_x, t_y), t_z) > length) return;
+    emit_free(key);
   }
 }
 
@@ -131,7 +142,7 @@ template <class EmitFree>
   const RayStart start = start_ray(origin, end, tp, walk);
   if (start != RayStart::walk) return start == RayStart::empty;
   emit_free(Key{walk.key[0], walk.key[1], walk.key[2]});
-  walk_ray(walk, emit_free);
+  walk_ray(walk, [&](const WalkKey& key) { emit_free(key.key()); });
   return true;
 }
 

@@ -13,6 +13,11 @@ namespace octoray::detail {
 
 /// OctoMap's computeUpdate for each finite point of `points` from a finite `origin`: the
 /// free keys and occupied endpoints go into `collector`, the counts are added to `counters`.
+/// It is trace_point for each point, with two keys computed once instead of twice (the keys
+/// are sets, so the order and the repeats of their insertions do not matter):
+/// - the origin's key, the same for every ray of the scan, and its free key, the first
+///   free key of every ray that walks;
+/// - a hit ray's end key, which is its point's key: computeUpdate's occupied key.
 inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
                          const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
   if (params.bbx) {
@@ -21,20 +26,28 @@ inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::V
   }
   RayCounters run;
   KeyCollector::Cursor cursor(collector);
+  const std::optional<Key> origin_key = point_to_key(origin, params.inverse_resolution);
+  bool origin_added = false;
   for (const Eigen::Vector3f& point : points) {
     if (!is_finite(point)) {
       ++run.non_finite_points;
       continue;
     }
     ++run.rays;
-    const RayResult result = trace_point(
-        origin, point, params,
-        [&](const Key& key) {
-          cursor.add_free(key);
-          ++run.ray_steps;
-        },
-        [&](const Key& key) { cursor.add_occupied(key); });
-    if (result == RayResult::dropped) ++run.dropped_rays;
+    const RayEnd ray = ray_end(origin, point, params);
+    const std::optional<Key> end_key = point_to_key(ray.end, params.inverse_resolution);
+    RayWalk walk;
+    const RayStart start = start_ray_with_keys(origin, ray.end, origin_key, end_key, params, walk);
+    if (start == RayStart::dropped) ++run.dropped_rays;
+    if (ray.hit && end_key) cursor.add_occupied(*end_key);
+    if (start != RayStart::walk) continue;
+    if (!origin_added) cursor.add_free(*origin_key);
+    origin_added = true;
+    ++run.ray_steps;
+    walk_ray(walk, [&](const WalkKey& key) {
+      cursor.add_free(key);
+      ++run.ray_steps;
+    });
   }
   counters += run;
 }
