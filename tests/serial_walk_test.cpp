@@ -161,6 +161,27 @@ TEST(SerialWalk, WalkKeyStepsWrapLikeUint16AndStayInTheirField) {
   EXPECT_FALSE(key == WalkKey::of(corner));
 }
 
+TEST(SerialWalk, CollectorSetsTheSameBitForAWalkKeyAsForItsKey) {
+  std::mt19937 rng(3);
+  std::vector<Key> keys;
+  for (unsigned local = 0; local < 512; ++local)  // every voxel of a brick, and of bricks at the key range's ends
+    for (const uint16_t base : {uint16_t{0}, uint16_t{8 * 4000}, uint16_t{65528}})
+      keys.push_back(Key{uint16_t(base + (local & 7)), uint16_t(base + ((local >> 3) & 7)), uint16_t(base + (local >> 6))});
+  for (int i = 0; i < 5000; ++i) keys.push_back(Key{uint16_t(rng()), uint16_t(rng()), uint16_t(rng())});
+  KeyCollector by_key, by_walk_key;
+  KeyCollector::Cursor key_cursor(by_key), walk_key_cursor(by_walk_key);
+  for (const Key& key : keys) {
+    const uint16_t fields[3] = {key.x, key.y, key.z};
+    key_cursor.add_free(key);
+    walk_key_cursor.add_free(WalkKey::of(fields));
+  }
+  std::vector<VoxelUpdate> expected, updates;
+  by_key.extract_sorted(expected);
+  by_walk_key.extract_sorted(updates);
+  EXPECT_EQ(expected.size(), 3 * 512 + 5000u);
+  EXPECT_TRUE(updates == expected);
+}
+
 TEST(SerialWalk, RayKeysEqualAPlainComputeRayKeysAndLiboctomap) {
   for (const double resolution : {0.2, 0.1, 0.05, 0.37}) {
     const TraversalParams params = make_traversal_params(resolution, -1.0);

@@ -62,8 +62,7 @@ class KeyCollector {
         walk_brick_ = &collector_.brick_at(walk_packed_brick(key));
         walk_entry_ = key.fields;
       }
-      const unsigned local = kLocalMorton[(key.fields & 7) | ((key.fields >> (WalkKey::kFieldBits - 3)) & 0x38) |
-                                          ((key.fields >> (2 * WalkKey::kFieldBits - 6)) & 0x1C0)];
+      const unsigned local = kLocalMorton[local_index(key)];
       walk_brick_->free_bits[local >> 6] |= uint64_t{1} << (local & 63);
     }
 
@@ -76,6 +75,16 @@ class KeyCollector {
         entry_x_ = key.x, entry_y_ = key.y, entry_z_ = key.z;
       }
       return *brick_;
+    }
+    /// (x & 7) | (y & 7) << 3 | (z & 7) << 6 of a WalkKey by one multiply: the low 3 bits
+    /// of its fields (bits 0, 21, 42) shifted by 48, 30 and 12 land in bits 48-50, 51-53 and
+    /// 54-56; the other six shifted copies fall below bit 48 or beyond bit 63, all in bits of
+    /// their own, so the sum carries nothing into bits 48-56.
+    static unsigned local_index(const WalkKey& key) {
+      static_assert(WalkKey::kFieldBits == 21);
+      constexpr uint64_t kLowBits = 7 | (uint64_t{7} << 21) | (uint64_t{7} << 42);
+      constexpr uint64_t kGather = (uint64_t{1} << 48) | (uint64_t{1} << 30) | (uint64_t{1} << 12);
+      return static_cast<unsigned>(((key.fields & kLowBits) * kGather) >> 48);
     }
     /// The bits of a WalkKey's fields above the low 3: its brick.
     static constexpr uint64_t kAboveBrick = ~((uint64_t{7}) | (uint64_t{7} << WalkKey::kFieldBits) |
