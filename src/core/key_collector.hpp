@@ -55,8 +55,8 @@ class KeyCollector {
     explicit Cursor(KeyCollector& collector) : collector_(collector) {}
     void add_free(const Key& key) { set_bit(brick_for(key).free_bits, key); }
     void add_occupied(const Key& key) { set_bit(brick_for(key).occupied_bits, key); }
-    /// add_free for a ray walk's key: a step costs a compare and a bit, the brick is looked
-    /// up only when the walk enters another.
+    /// add_free for a ray walk's key: a step costs a compare and a bit; the key is unpacked
+    /// and its brick looked up only when the walk enters another brick (about every eighth step).
     void add_free(const WalkKey& key) {
       if ((key.fields ^ walk_entry_) & kAboveBrick) {
         walk_brick_ = &collector_.brick_at(walk_packed_brick(key));
@@ -67,12 +67,11 @@ class KeyCollector {
     }
 
    private:
-    // A walk stays about eight steps in a brick: the key is packed and looked up only
-    // when one of its coordinates differs from the brick's entry key above the low 3 bits.
     Brick& brick_for(const Key& key) {
-      if (((key.x ^ entry_x_) | (key.y ^ entry_y_) | (key.z ^ entry_z_)) >> 3) {
-        brick_ = &collector_.brick_at(packed_brick(key));
-        entry_x_ = key.x, entry_y_ = key.y, entry_z_ = key.z;
+      const uint64_t packed = packed_brick(key);
+      if (packed != packed_) {
+        brick_ = &collector_.brick_at(packed);
+        packed_ = packed;
       }
       return *brick_;
     }
@@ -91,12 +90,12 @@ class KeyCollector {
                                               (uint64_t{7} << (2 * WalkKey::kFieldBits)));
     static uint64_t walk_packed_brick(const WalkKey& key) { return KeyCollector::packed_brick(key.key()); }
     KeyCollector& collector_;
-    // A walk's entry key: all ones differ from every WalkKey above its low bits (its top bit is 0).
+    uint64_t packed_ = ~uint64_t{0};
+    Brick* brick_ = nullptr;
+    /// The walk's brick apart from the Key brick above (a ray's ends, one look-up each), and
+    /// the walk key that entered it; all ones differ from every WalkKey (whose bit 63 is 0).
     uint64_t walk_entry_ = ~uint64_t{0};
     Brick* walk_brick_ = nullptr;
-    // 32 bits wide: the initial all ones differ from every 16-bit key above its low bits.
-    uint32_t entry_x_ = ~0u, entry_y_ = ~0u, entry_z_ = ~0u;
-    Brick* brick_ = nullptr;
   };
 
   /// Forgets all keys, keeping the memory for the next scan.

@@ -98,7 +98,8 @@ enum class RayStart { dropped, empty, walk };
                              point_to_key(end, tp.inverse_resolution), tp, walk);
 }
 
-/// computeRayKeys' loop: `emit_free(walk_key)` for each voxel after the origin's.
+/// computeRayKeys' loop: `emit_free(walk_key)` for each voxel after the origin's (its Key is
+/// walk_key.key(); the collector takes the WalkKey itself).
 template <class EmitFree>
 [[gnu::always_inline]] inline void walk_ray(const RayWalk& walk, EmitFree&& emit_free) {
   // The walk in scalars: an array indexed by `dim` would go through memory every step.
