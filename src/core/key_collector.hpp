@@ -7,6 +7,7 @@
 
 #include "core/huge_pages.hpp"
 #include "core/octree_update.hpp"
+#include "core/walk_key.hpp"
 
 #include <array>
 #include <cstdint>
@@ -54,6 +55,16 @@ class KeyCollector {
     explicit Cursor(KeyCollector& collector) : collector_(collector) {}
     void add_free(const Key& key) { set_bit(brick_for(key).free_bits, key); }
     void add_occupied(const Key& key) { set_bit(brick_for(key).occupied_bits, key); }
+    /// add_free for a ray walk's key: a step costs a compare and a bit; the key is unpacked
+    /// and its brick looked up only when the walk enters another brick (about every eighth step).
+    void add_free(const WalkKey& key) {
+      if ((key.fields ^ walk_entry_) & kAboveBrick) {
+        walk_brick_ = &collector_.brick_at(walk_packed_brick(key));
+        walk_entry_ = key.fields;
+      }
+      const unsigned local = kLocalMorton[local_index(key)];
+      walk_brick_->free_bits[local >> 6] |= uint64_t{1} << (local & 63);
+    }
 
    private:
     Brick& brick_for(const Key& key) {
@@ -64,9 +75,27 @@ class KeyCollector {
       }
       return *brick_;
     }
+    /// (x & 7) | (y & 7) << 3 | (z & 7) << 6 of a WalkKey by one multiply: the low 3 bits
+    /// of its fields (bits 0, 21, 42) shifted by 48, 30 and 12 land in bits 48-50, 51-53 and
+    /// 54-56; the other six shifted copies fall below bit 48 or beyond bit 63, all in bits of
+    /// their own, so the sum carries nothing into bits 48-56.
+    static unsigned local_index(const WalkKey& key) {
+      static_assert(WalkKey::kFieldBits == 21);
+      constexpr uint64_t kLowBits = 7 | (uint64_t{7} << 21) | (uint64_t{7} << 42);
+      constexpr uint64_t kGather = (uint64_t{1} << 48) | (uint64_t{1} << 30) | (uint64_t{1} << 12);
+      return static_cast<unsigned>(((key.fields & kLowBits) * kGather) >> 48);
+    }
+    /// The bits of a WalkKey's fields above the low 3: its brick.
+    static constexpr uint64_t kAboveBrick = ~((uint64_t{7}) | (uint64_t{7} << WalkKey::kFieldBits) |
+                                              (uint64_t{7} << (2 * WalkKey::kFieldBits)));
+    static uint64_t walk_packed_brick(const WalkKey& key) { return KeyCollector::packed_brick(key.key()); }
     KeyCollector& collector_;
     uint64_t packed_ = ~uint64_t{0};
     Brick* brick_ = nullptr;
+    /// The walk's brick apart from the Key brick above (a ray's ends, one look-up each), and
+    /// the walk key that entered it; all ones differ from every WalkKey (whose bit 63 is 0).
+    uint64_t walk_entry_ = ~uint64_t{0};
+    Brick* walk_brick_ = nullptr;
   };
 
   /// Forgets all keys, keeping the memory for the next scan.
