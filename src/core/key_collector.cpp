@@ -73,11 +73,25 @@ void KeyCollector::grow() {
   }
 }
 
-std::size_t brick_update_count(const KeyCollector::Brick& brick) {
+namespace {
+template <class Popcount>
+std::size_t count_bits(const KeyCollector::Brick& brick, Popcount popcount) {
   std::size_t count = 0;
   for (unsigned word = 0; word < 8; ++word)
-    count += static_cast<std::size_t>(std::popcount(brick.free_bits[word] | brick.occupied_bits[word]));
+    count += static_cast<std::size_t>(popcount(brick.free_bits[word] | brick.occupied_bits[word]));
   return count;
+}
+
+// Baseline x86-64 has no popcnt instruction: std::popcount is a libgcc call there.
+[[gnu::target("popcnt")]] std::size_t count_bits_popcnt(const KeyCollector::Brick& brick) {
+  return count_bits(brick, [](uint64_t word) { return __builtin_popcountll(word); });
+}
+}  // namespace
+
+std::size_t brick_update_count(const KeyCollector::Brick& brick) {
+  static const bool has_popcnt = __builtin_cpu_supports("popcnt");
+  if (has_popcnt) return count_bits_popcnt(brick);
+  return count_bits(brick, [](uint64_t word) { return std::popcount(word); });
 }
 
 VoxelUpdate* emit_brick_updates(uint64_t brick_code, const KeyCollector::Brick& brick, VoxelUpdate* out) {
