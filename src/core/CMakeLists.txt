@@ -19,4 +19,5 @@ target_sources(octoray PRIVATE
   discretize.cpp
   voxel_grid.cpp
   serial_stage.cpp
+  shared_blocks.cpp
   update_sort.cpp)

@@ -1,104 +1,117 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Stage 3: one scan's sorted unique updates merged into the tree. Updates arrive in
-// pre-order, so consecutive ones share the walk from the root; each node on the walked
-// paths is pruned or set to the max of its children once, when the walk leaves it.
-// That ends in the same tree as OctoMap's per-update updateNode + prune (tests check it).
+// Stage 3: one scan's sorted unique updates merged into the tree, in parts that walk
+// disjoint subtrees (subtree_update.hpp): the root's children, and in parallel their
+// subtrees too where one holds many updates, so that threads balance. The nodes above the
+// parts ("joints") are pruned or set to the max of their children after the walks, each
+// once and children first, as a walk does on leaving a node: the same tree in any order.
 #include "core/octree_update.hpp"
 
-#include "core/occupancy_update.hpp"
 #include "core/octree_storage.hpp"
+#include "core/shared_blocks.hpp"
+#include "core/subtree_update.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <bit>
+#include <memory>
+#include <optional>
 #include <vector>
 
 namespace octoray::detail {
 
 namespace {
 
-constexpr int kTopShift = 1 + 3 * (kTreeDepth - 1);  ///< VoxelUpdate bits of the root's child
+/// Deeper parts are no smaller in practice (a scan's updates fill a few depth-6 nodes) and
+/// each joint is one more prune or max.
+constexpr int kMaxSplitDepth = 6;
+/// Below this a part is not split: its walk is short next to a thread's start, and a
+/// split root child's arena gets a whole 2 MiB chunk (SharedBlocks).
+constexpr std::size_t kMinSplitUpdates = 32768;
 
-struct Frame {
-  NodeRef ref;
-  bool is_new = false;  ///< created by this walk: gets children, is never expanded
-  bool dirty = false;   ///< an update below was applied: prune or take the max on leaving
+/// A walk of update_subtree, or a joint above walks. `node` is the node's index in its
+/// arena: the root's block for depth 1, else the arena of root child `root_child`.
+struct Piece {
+  int joint;  ///< the joint above, -1 below the root
+  uint32_t root_child;
+  uint32_t node;
+  int depth;
+  bool is_new = false;
+  std::span<const VoxelUpdate> updates;  ///< walks only
+  bool dirty = false;
 };
 
-int child_index(uint64_t morton, int depth) {
-  return static_cast<int>((morton >> (3 * (kTreeDepth - 1 - depth))) & 7);
+struct Plan {
+  std::vector<Piece> walks;
+  std::vector<Piece> joints;  ///< pre-order: a joint comes before the joints below it
+};
+
+Node& node_of(OctreeStorage& impl, const Piece& piece) {
+  return impl.arenas[piece.depth == 1 ? kTopArena : piece.root_child].node(piece.node);
 }
 
-/// The frame's node is done with: prune it or take the max (not with lazy evaluation,
-/// which leaves inner nodes to update_inner_occupancy()), then tell the parent.
-void leave(OctreeStorage& impl, std::array<Frame, kTreeDepth + 1>& stack, int depth, bool lazy_eval) {
-  Frame& frame = stack[depth];
-  if (!frame.dirty) return;
-  if (depth < kTreeDepth && !lazy_eval && !impl.prune_node(frame.ref)) impl.set_max_of_children(frame.ref);
-  if (depth > 1) stack[depth - 1].dirty = true;
-}
+/// The updates' bits of a depth-`depth` node's child index.
+int child_shift(int depth) { return 1 + 3 * (kTreeDepth - 1 - depth); }
 
-/// Applies the updates below one child of the root; returns whether anything changed.
-/// With `changes`, appends each leaf created or flipped (Morton << 1 | created).
-bool update_subtree(OctreeStorage& impl, const LogOddsParams& params, Frame top,
-                    std::span<const VoxelUpdate> updates, bool lazy_eval,
-                    std::vector<uint64_t>* changes) {
-  std::array<Frame, kTreeDepth + 1> stack{};
-  stack[1] = top;
-  int depth = 1;  // depth of the deepest frame on the stack
-  uint64_t previous = 0;
-  for (std::size_t u = 0; u < updates.size(); ++u) {
-    const uint64_t morton = updates[u] >> 1;
-    const float delta = (updates[u] & 1) ? params.hit : params.miss;
-    if (u > 0) {
-      const int highest_differing_group = (63 - std::countl_zero(morton ^ previous)) / 3;
-      const int shared_depth = kTreeDepth - 1 - highest_differing_group;
-      for (; depth > shared_depth; --depth) leave(impl, stack, depth, lazy_eval);
-    }
-    previous = morton;
-
-    bool applies = true;
-    for (; depth < kTreeDepth; ++depth) {
-      const NodeRef ref = stack[depth].ref;
-      const int pos = child_index(morton, depth);
-      const uint32_t arena = OctreeStorage::child_arena(ref);
-      bool child_is_new = false;
-      if (!impl.has_children(ref)) {
-        if (!stack[depth].is_new) {
-          // A pruned leaf covers the key: it is what OctoMap's search finds.
-          if (at_bound(impl.node(ref).log_odds, delta, params)) {
-            applies = false;
-            break;
-          }
-          impl.expand_node(ref);
-        } else {
-          const uint32_t block = impl.arenas[arena].allocate_block(uint8_t(1u << pos), 0.0f);
-          impl.node(ref).children = block;
-          child_is_new = true;
-        }
-      } else if (!((impl.arenas[arena].masks[impl.node(ref).children] >> pos) & 1)) {
-        impl.arenas[arena].masks[impl.node(ref).children] |= uint8_t(1u << pos);
-        impl.node(impl.child(ref, pos)) = Node{};
-        child_is_new = true;
-      }
-      stack[depth + 1] = Frame{impl.child(ref, pos), child_is_new, false};
-    }
-    if (applies) {
-      Node& leaf = impl.node(stack[depth].ref);
-      if (stack[depth].is_new || !at_bound(leaf.log_odds, delta, params)) {
-        const bool was_occupied = leaf.log_odds >= params.occupied;
-        leaf.log_odds = add_clamped(leaf.log_odds, delta, params);
-        stack[depth].dirty = true;
-        if (changes && (stack[depth].is_new || was_occupied != (leaf.log_odds >= params.occupied)))
-          changes->push_back((morton << 1) | (stack[depth].is_new ? 1u : 0u));
-      }
-    }
+/// Makes `piece` a walk, or, when it holds more than `split_updates` updates below an
+/// inner or new node, a joint whose children are planned in turn (created when missing).
+void plan_piece(OctreeStorage& impl, Piece piece, std::size_t split_updates, Plan& plan) {
+  const uint32_t children = node_of(impl, piece).children;
+  const bool splits = piece.updates.size() > split_updates && piece.depth < kMaxSplitDepth &&
+                      (children != kNoChildren || piece.is_new);
+  if (!splits) {
+    plan.walks.push_back(piece);
+    return;
   }
-  for (; depth >= 1; --depth) leave(impl, stack, depth, lazy_eval);
-  return stack[1].dirty;
+  const int joint = static_cast<int>(plan.joints.size());
+  plan.joints.push_back(Piece{piece.joint, piece.root_child, piece.node, piece.depth, piece.is_new, {}, false});
+
+  const int shift = child_shift(piece.depth);
+  std::array<std::span<const VoxelUpdate>, 8> ranges{};
+  uint8_t used = 0;
+  for (auto begin = piece.updates.begin(); begin != piece.updates.end();) {
+    const uint64_t code = *begin >> shift;
+    const auto end = std::upper_bound(begin, piece.updates.end(), code,
+                                      [&](uint64_t value, VoxelUpdate u) { return value < (u >> shift); });
+    const int pos = static_cast<int>(code & 7);
+    ranges[static_cast<std::size_t>(pos)] = {&*begin, static_cast<std::size_t>(end - begin)};
+    used |= uint8_t(1u << pos);
+    begin = end;
+  }
+
+  Arena& arena = impl.arenas[piece.root_child];
+  uint8_t created = 0;
+  uint32_t block = children;
+  if (block == kNoChildren) {  // a new node: all its children are new
+    block = arena.allocate_block(used, 0.0f);
+    node_of(impl, piece).children = block;
+    created = used;
+  } else {
+    created = used & ~arena.masks[block];
+    arena.masks[block] |= created;
+    for (int pos = 0; pos < 8; ++pos)
+      if ((created >> pos) & 1) arena.node(block * 8 + static_cast<uint32_t>(pos)) = Node{};
+  }
+  for (int pos = 0; pos < 8; ++pos) {
+    if (!((used >> pos) & 1)) continue;
+    plan_piece(impl,
+               Piece{joint, piece.root_child, block * 8 + static_cast<uint32_t>(pos), piece.depth + 1,
+                     ((created >> pos) & 1) != 0, ranges[static_cast<std::size_t>(pos)], false},
+               split_updates, plan);
+  }
+}
+
+/// At most the blocks a walk allocates: one per level it descends.
+std::size_t max_new_blocks(const Piece& walk) {
+  std::size_t levels = static_cast<std::size_t>(kTreeDepth - walk.depth);
+  for (std::size_t u = 1; u < walk.updates.size(); ++u) {
+    const uint64_t differing = (walk.updates[u] ^ walk.updates[u - 1]) >> 1;
+    levels += static_cast<std::size_t>((63 - std::countl_zero(differing)) / 3 + 1);
+  }
+  return levels;
 }
 
 }  // namespace
@@ -120,16 +133,17 @@ void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bo
     impl.expand_node(root_ref);
   }
 
-  struct Part {
-    Frame top;
-    std::span<const VoxelUpdate> updates;
-    bool changed = false;
-  };
-  std::vector<Part> parts;
+  const int threads = parallel ? tbb::this_task_arena::max_concurrency() : 1;
+  // Four parts a thread or more, so that the largest-first order below evens them out.
+  const std::size_t split_updates =
+      threads > 1 ? std::max(kMinSplitUpdates, sorted_updates.size() / (4 * static_cast<std::size_t>(threads)))
+                  : sorted_updates.size();
+  Plan plan;
+  const int top_shift = child_shift(0);
   for (auto begin = sorted_updates.begin(); begin != sorted_updates.end();) {
-    const uint64_t top_index = *begin >> kTopShift;
+    const uint64_t top_index = *begin >> top_shift;
     const auto end = std::upper_bound(begin, sorted_updates.end(), top_index,
-                                      [](uint64_t value, VoxelUpdate u) { return value < (u >> kTopShift); });
+                                      [&](uint64_t value, VoxelUpdate u) { return value < (u >> top_shift); });
     const int pos = static_cast<int>(top_index);
     bool is_new = false;
     if (!impl.has_children(root_ref)) {  // only a root created just now has no children here
@@ -140,37 +154,76 @@ void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bo
       impl.node(impl.child(root_ref, pos)) = Node{};
       is_new = true;
     }
-    parts.push_back(Part{Frame{impl.child(root_ref, pos), is_new, false},
-                         std::span<const VoxelUpdate>(&*begin, static_cast<std::size_t>(end - begin))});
+    const Piece root_child{-1, static_cast<uint32_t>(pos), impl.root.children * 8 + static_cast<uint32_t>(pos), 1,
+                           is_new, std::span<const VoxelUpdate>(&*begin, static_cast<std::size_t>(end - begin))};
+    plan_piece(impl, root_child, split_updates, plan);
     begin = end;
   }
 
-  // With change detection on, each part lists its leaves' changes (Morton << 1 | created).
-  std::vector<std::vector<uint64_t>> leaf_changes(impl.changes.enabled ? parts.size() : 0);
+  // A root child's arena is shared where its walks are several, or one that starts below
+  // the root child (its top node is in the arena, and must not move while it walks).
+  std::array<std::size_t, 8> arena_new_blocks{};
+  std::array<bool, 8> arena_shared{};
+  for (const Piece& walk : plan.walks) arena_shared[walk.root_child] |= walk.depth > 1;
+  std::vector<std::size_t> walk_new_blocks(plan.walks.size());
+  tbb::parallel_for(std::size_t{0}, plan.walks.size(), [&](std::size_t i) {
+    if (arena_shared[plan.walks[i].root_child]) walk_new_blocks[i] = max_new_blocks(plan.walks[i]);
+  });
+  for (std::size_t i = 0; i < plan.walks.size(); ++i) arena_new_blocks[plan.walks[i].root_child] += walk_new_blocks[i];
+  std::array<std::optional<SharedBlocks>, 8> shared;
+  for (uint32_t child = 0; child < 8; ++child)
+    if (arena_shared[child]) shared[child].emplace(impl.arenas[child], arena_new_blocks[child]);
+
+  // With change detection on, each walk lists its leaves' changes (Morton << 1 | created).
+  std::vector<std::vector<uint64_t>> leaf_changes(impl.changes.enabled ? plan.walks.size() : 0);
   auto run = [&](std::size_t i) {
-    parts[i].changed = update_subtree(impl, params, parts[i].top, parts[i].updates, lazy_eval,
-                                      leaf_changes.empty() ? nullptr : &leaf_changes[i]);
+    Piece& walk = plan.walks[i];
+    std::vector<uint64_t>* changes = leaf_changes.empty() ? nullptr : &leaf_changes[i];
+    if (shared[walk.root_child]) {
+      SharedBlocks::Taker blocks(*shared[walk.root_child]);
+      Node& top = walk.depth == 1 ? node_of(impl, walk) : blocks.nodes(walk.node >> 3)[walk.node & 7];
+      walk.dirty = update_subtree(blocks, params, top, walk.depth, walk.is_new, walk.updates, lazy_eval, changes);
+    } else {
+      ArenaBlocks blocks{impl.arenas[walk.root_child]};
+      walk.dirty = update_subtree(blocks, params, node_of(impl, walk), 1, walk.is_new, walk.updates, lazy_eval, changes);
+    }
   };
-  if (parallel && parts.size() > 1) {
+  if (threads > 1 && plan.walks.size() > 1) {
     // The root's subtrees differ several times in size (the sensor sits at a corner shared
-    // by all 8): each thread that comes free takes the largest part not yet started, so the
-    // last to finish are the small ones. Parts are disjoint, so the order is free.
-    std::vector<std::size_t> largest_first(parts.size());
-    for (std::size_t i = 0; i < parts.size(); ++i) largest_first[i] = i;
-    std::sort(largest_first.begin(), largest_first.end(),
-              [&](std::size_t a, std::size_t b) { return parts[a].updates.size() > parts[b].updates.size(); });
+    // by all 8): each thread that comes free takes the largest walk not yet started, so the
+    // last to finish are the small ones. Walks are disjoint, so the order is free.
+    std::vector<std::size_t> largest_first(plan.walks.size());
+    for (std::size_t i = 0; i < plan.walks.size(); ++i) largest_first[i] = i;
+    std::sort(largest_first.begin(), largest_first.end(), [&](std::size_t a, std::size_t b) {
+      return plan.walks[a].updates.size() > plan.walks[b].updates.size();
+    });
     std::atomic<std::size_t> next{0};
-    tbb::parallel_for(std::size_t{0}, parts.size(), [&](std::size_t) { run(largest_first[next++]); },
+    tbb::parallel_for(std::size_t{0}, plan.walks.size(), [&](std::size_t) { run(largest_first[next++]); },
                       tbb::simple_partitioner());
   } else {
-    for (std::size_t i = 0; i < parts.size(); ++i) run(i);
+    for (std::size_t i = 0; i < plan.walks.size(); ++i) run(i);
   }
+  for (auto& blocks : shared)
+    if (blocks) blocks->finish();
 
   // Each key is updated once per scan, so the order in which changes are recorded is free.
   for (const auto& changes : leaf_changes)
     for (uint64_t change : changes) impl.changes.record(change >> 1, change & 1);
 
-  const bool changed = std::any_of(parts.begin(), parts.end(), [](const Part& p) { return p.changed; });
+  bool changed = false;
+  auto mark_above = [&](const Piece& piece) {
+    if (!piece.dirty) return;
+    if (piece.joint < 0) changed = true;
+    else plan.joints[static_cast<std::size_t>(piece.joint)].dirty = true;
+  };
+  for (const Piece& walk : plan.walks) mark_above(walk);
+  for (std::size_t j = plan.joints.size(); j-- > 0;) {
+    const Piece& joint = plan.joints[j];
+    if (!joint.dirty) continue;
+    ArenaBlocks blocks{impl.arenas[joint.root_child]};
+    if (!lazy_eval) prune_or_take_max(blocks, node_of(impl, joint));
+    mark_above(joint);
+  }
   if (changed && !lazy_eval && !impl.prune_node(root_ref)) impl.set_max_of_children(root_ref);
 }
 
