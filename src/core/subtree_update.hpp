@@ -33,22 +33,24 @@ struct ArenaBlocks {
 template <class Blocks>
 void prune_or_take_max(Blocks& blocks, Node& node) {
   const uint32_t block = node.children;
-  const uint8_t mask = blocks.mask(block);
+  const unsigned mask = blocks.mask(block);
   const Node* kids = blocks.nodes(block);
   if (mask == 0xFF) {
-    bool equal_leaves = true;
-    for (int i = 0; i < 8; ++i)  // float == as OcTreeNode::operator==: -0.0f equals 0.0f
-      equal_leaves &= kids[i].children == kNoChildren && kids[i].log_odds == kids[0].log_odds;
-    if (equal_leaves) {
+    int equal_leaves = 0;  // float == as OcTreeNode::operator==: -0.0f equals 0.0f
+    while (equal_leaves < 8 && kids[equal_leaves].children == kNoChildren &&
+           kids[equal_leaves].log_odds == kids[0].log_odds)
+      ++equal_leaves;
+    if (equal_leaves == 8) {
       const float value = kids[0].log_odds;
       blocks.free(block);
       node = Node{value, kNoChildren};
       return;
     }
   }
+  // The existing children in OctoMap's order: std::max keeps the first of equal values.
   float max_value = -std::numeric_limits<float>::max();
-  for (int i = 0; i < 8; ++i)
-    if ((mask >> i) & 1) max_value = std::max(max_value, kids[i].log_odds);
+  for (unsigned left = mask; left != 0; left &= left - 1)
+    max_value = std::max(max_value, kids[std::countr_zero(left)].log_odds);
   node.log_odds = max_value;
 }
 
@@ -58,13 +60,15 @@ void prune_or_take_max(Blocks& blocks, Node& node) {
 /// runs: a root child (its block is in the root's arena) or a node of a SharedBlocks arena.
 /// With `changes`, appends each leaf created or flipped (Morton << 1 | created).
 template <class Blocks>
-bool update_subtree(Blocks& blocks, const LogOddsParams& params, Node& top, int top_depth, bool top_is_new,
+bool update_subtree(Blocks& blocks, const LogOddsParams& tree_params, Node& top, int top_depth, bool top_is_new,
                     std::span<const VoxelUpdate> updates, bool lazy_eval, std::vector<uint64_t>* changes) {
   struct Frame {
     uint32_t node;        ///< block * 8 + child, below `top`
     bool is_new = false;  ///< created by this walk: gets children, is never expanded
     bool dirty = false;   ///< an update below was applied: prune or take the max on leaving
   };
+  // A copy: stores to nodes' floats could alias the caller's, which would be read again.
+  const LogOddsParams params = tree_params;
   std::array<Frame, kTreeDepth + 1> stack{};
   stack[top_depth].is_new = top_is_new;
   // Indices, not pointers: a single-thread arena's chunk moves when it grows.
