@@ -25,11 +25,11 @@ namespace octoray::detail {
 
 namespace {
 
-/// Deeper parts are no smaller in practice (a scan's updates fill a few depth-6 nodes) and
-/// each joint is one more prune or max.
-constexpr int kMaxSplitDepth = 6;
 /// Below this a part is not split: its walk is short next to a thread's start, and a
-/// split root child's arena gets a whole 2 MiB chunk (SharedBlocks).
+/// split root child's arena gets a whole 2 MiB chunk (SharedBlocks). It also bounds the
+/// depth of a split: a node below depth 10 holds at most 8^5 = 32768 leaves. Near the
+/// sensor each root child is a chain of one-child nodes down to depth 7-8 (Ouster, 30 m),
+/// so the walks start below that.
 constexpr std::size_t kMinSplitUpdates = 32768;
 
 /// A walk of update_subtree, or a joint above walks. `node` is the node's index in its
@@ -60,8 +60,7 @@ int child_shift(int depth) { return 1 + 3 * (kTreeDepth - 1 - depth); }
 /// inner or new node, a joint whose children are planned in turn (created when missing).
 void plan_piece(OctreeStorage& impl, Piece piece, std::size_t split_updates, Plan& plan) {
   const uint32_t children = node_of(impl, piece).children;
-  const bool splits = piece.updates.size() > split_updates && piece.depth < kMaxSplitDepth &&
-                      (children != kNoChildren || piece.is_new);
+  const bool splits = piece.updates.size() > split_updates && (children != kNoChildren || piece.is_new);
   if (!splits) {
     plan.walks.push_back(piece);
     return;
