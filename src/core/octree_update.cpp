@@ -16,7 +16,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <bit>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -103,16 +102,6 @@ void plan_piece(OctreeStorage& impl, Piece piece, std::size_t split_updates, Pla
   }
 }
 
-/// At most the blocks a walk allocates: one per level it descends.
-std::size_t max_new_blocks(const Piece& walk) {
-  std::size_t levels = static_cast<std::size_t>(kTreeDepth - walk.depth);
-  for (std::size_t u = 1; u < walk.updates.size(); ++u) {
-    const uint64_t differing = (walk.updates[u] ^ walk.updates[u - 1]) >> 1;
-    levels += static_cast<std::size_t>((63 - std::countl_zero(differing)) / 3 + 1);
-  }
-  return levels;
-}
-
 }  // namespace
 
 void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bool parallel, bool lazy_eval) {
@@ -160,15 +149,14 @@ void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bo
   }
 
   // A root child's arena is shared where its walks are several, or one that starts below
-  // the root child (its top node is in the arena, and must not move while it walks).
+  // the root child (its top node is in the arena, and must not move while it walks). A
+  // walk allocates at most one block per level it descends, so at most 15 an update.
   std::array<std::size_t, 8> arena_new_blocks{};
   std::array<bool, 8> arena_shared{};
-  for (const Piece& walk : plan.walks) arena_shared[walk.root_child] |= walk.depth > 1;
-  std::vector<std::size_t> walk_new_blocks(plan.walks.size());
-  tbb::parallel_for(std::size_t{0}, plan.walks.size(), [&](std::size_t i) {
-    if (arena_shared[plan.walks[i].root_child]) walk_new_blocks[i] = max_new_blocks(plan.walks[i]);
-  });
-  for (std::size_t i = 0; i < plan.walks.size(); ++i) arena_new_blocks[plan.walks[i].root_child] += walk_new_blocks[i];
+  for (const Piece& walk : plan.walks) {
+    arena_shared[walk.root_child] |= walk.depth > 1;
+    arena_new_blocks[walk.root_child] += walk.updates.size() * static_cast<std::size_t>(kTreeDepth - walk.depth);
+  }
   std::array<std::optional<SharedBlocks>, 8> shared;
   for (uint32_t child = 0; child < 8; ++child)
     if (arena_shared[child]) shared[child].emplace(impl.arenas[child], arena_new_blocks[child]);
