@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The AVX2 lane walk against the serial specification: the same sorted unique updates and
-// the same counters, on rays chosen for the walk's corner cases (voxel borders, axis-aligned
-// and diagonal rays, rays cut at the max range, dropped rays, non-finite points).
+// The lane walks (AVX2, AVX-512VL, and the dispatch between them) against the serial
+// specification: the same sorted unique updates and the same counters, on rays chosen for the
+// walk's corner cases (voxel borders, axis-aligned and diagonal rays, rays cut at the max range,
+// dropped rays, non-finite points).
 #include "core/ray_lanes.hpp"
 #include "core/trace_points.hpp"
 
@@ -20,12 +21,22 @@ struct Traced {
   RayCounters counters;
 };
 
-Traced trace(bool lanes, const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points,
+/// The specification's trace_points, the dispatching trace_points_in_lanes, or one
+/// instruction set's lanes.
+enum class Walk { specification, dispatched, avx2, avx512 };
+
+Traced trace(Walk walk, const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points,
              const TraversalParams& params) {
   KeyCollector collector;
   Traced traced;
-  if (lanes) trace_points_in_lanes(origin, points, params, collector, traced.counters);
-  else trace_points(origin, points, params, collector, traced.counters);
+  switch (walk) {
+    case Walk::specification: trace_points(origin, points, params, collector, traced.counters); break;
+    case Walk::dispatched: trace_points_in_lanes(origin, points, params, collector, traced.counters); break;
+    case Walk::avx2: trace_points_with_isa(LaneIsa::avx2, origin, points, params, collector, traced.counters); break;
+    case Walk::avx512:
+      trace_points_with_isa(LaneIsa::avx512, origin, points, params, collector, traced.counters);
+      break;
+  }
   collector.extract_sorted(traced.updates);
   return traced;
 }
@@ -33,11 +44,18 @@ Traced trace(bool lanes, const Eigen::Vector3f& origin, const std::vector<Eigen:
 void expect_same(const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points, double resolution_m,
                  double max_range_m) {
   const TraversalParams params = make_traversal_params(resolution_m, max_range_m);
-  const Traced spec = trace(false, origin, points, params);
-  const Traced lanes = trace(true, origin, points, params);
-  EXPECT_TRUE(lanes.updates == spec.updates) << "resolution " << resolution_m << ", max range " << max_range_m;
-  EXPECT_TRUE(lanes.counters == spec.counters);
+  const Traced spec = trace(Walk::specification, origin, points, params);
   EXPECT_GT(spec.counters.ray_steps, 0u);
+  // Each instruction set this CPU has, whichever the dispatch picks.
+  std::vector<Walk> walks = {Walk::dispatched};
+  if (lane_isa_available(LaneIsa::avx2)) walks.push_back(Walk::avx2);
+  if (lane_isa_available(LaneIsa::avx512)) walks.push_back(Walk::avx512);
+  for (const Walk walk : walks) {
+    const Traced lanes = trace(walk, origin, points, params);
+    EXPECT_TRUE(lanes.updates == spec.updates)
+        << "walk " << static_cast<int>(walk) << ", resolution " << resolution_m << ", max range " << max_range_m;
+    EXPECT_TRUE(lanes.counters == spec.counters) << "walk " << static_cast<int>(walk);
+  }
 }
 
 TEST(RayLanes, RandomRaysEqualTheSpecification) {

@@ -50,12 +50,12 @@ struct Lanes {
 };
 
 /// The four walks at `field` moved by `order`, blended into `old` where `lanes` is all ones.
-[[gnu::target("avx2")]] inline __m256i next_walks(__m256i old, const uint64_t* field, __m256i order, __m256i lanes) {
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256i next_walks(__m256i old, const uint64_t* field, __m256i order, __m256i lanes) {
   const __m256i walks = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(field));
   return _mm256_blendv_epi8(old, _mm256_permutevar8x32_epi32(walks, order), lanes);
 }
 
-[[gnu::target("avx2")]] inline __m256d next_walks(__m256d old, const double* field, __m256i order, __m256i lanes) {
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256d next_walks(__m256d old, const double* field, __m256i order, __m256i lanes) {
   const __m256i walks = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(field));
   return _mm256_blendv_pd(old, _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(walks, order)),
                           _mm256_castsi256_pd(lanes));
@@ -64,7 +64,7 @@ struct Lanes {
 /// Gives each lane all ones in `lanes` the next ready walk (an inactive one once the points
 /// are used up); the other lanes keep theirs. Four ready walks from the feed, moved into
 /// the lanes' places and blended in: no lane goes through memory.
-[[gnu::target("avx2")]] inline void take_walks(Lanes& v, LaneFeed& feed, __m256i lanes) {
+[[gnu::target("avx2"), gnu::always_inline]] inline void take_walks(Lanes& v, LaneFeed& feed, __m256i lanes) {
   if (feed.ready() < kLanes && !feed.used_up()) feed.fill();
   const int mask = _mm256_movemask_pd(_mm256_castsi256_pd(lanes));
   const __m256i order = _mm256_load_si256(reinterpret_cast<const __m256i*>(kExpandOrder[mask].data()));
@@ -86,12 +86,18 @@ struct Lanes {
   feed.take(static_cast<std::size_t>(std::popcount(static_cast<unsigned>(mask))));
 }
 
-[[gnu::target("avx2")]] void trace_avx2(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
-                                        const TraversalParams& params, KeyCollector& collector,
-                                        RayCounters& counters) {
+/// The lanes' walk. Always inlined into one function per instruction set below, so each
+/// compiles it for its own registers: with AVX-512VL, 32 of them hold all lanes and
+/// temporaries (AVX2's 16 spilled about a third of the loop to the stack), and the 64-bit
+/// multiply of LaneBricks' hash is one instruction.
+[[gnu::target("avx2"), gnu::always_inline]] inline void walk_lanes(const Eigen::Vector3f& origin,
+                                                                   std::span<const Eigen::Vector3f> points,
+                                                                   const TraversalParams& params,
+                                                                   KeyCollector& collector, RayCounters& counters) {
   RayCounters run;
   LaneFeed feed(origin, points, params, run, collector);
-  LaneBricks steps(collector);
+  uint64_t sink = 0;
+  LaneBricks steps(collector, sink);
   Lanes v{};
   take_walks(v, feed, _mm256_set1_epi64x(-1));
   __m256i step_counts = _mm256_setzero_si256();
@@ -120,6 +126,19 @@ struct Lanes {
   counters += run;
 }
 
+[[gnu::target("avx2")]] void trace_avx2(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
+                                        const TraversalParams& params, KeyCollector& collector,
+                                        RayCounters& counters) {
+  walk_lanes(origin, points, params, collector, counters);
+}
+
+[[gnu::target("avx2,avx512f,avx512vl,avx512dq,avx512bw")]] void trace_avx512(const Eigen::Vector3f& origin,
+                                                 std::span<const Eigen::Vector3f> points,
+                                                 const TraversalParams& params, KeyCollector& collector,
+                                                 RayCounters& counters) {
+  walk_lanes(origin, points, params, collector, counters);
+}
+
 }  // namespace
 
 bool ray_lanes_available() {
@@ -127,11 +146,28 @@ bool ray_lanes_available() {
   return available;
 }
 
+bool lane_isa_available(LaneIsa isa) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+  switch (isa) {
+    case LaneIsa::avx2: return ray_lanes_available();
+    case LaneIsa::avx512: return avx512;
+  }
+  return false;
+}
+
+void trace_points_with_isa(LaneIsa isa, const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
+                           const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
+  if (isa == LaneIsa::avx512) trace_avx512(origin, points, params, collector, counters);
+  else trace_avx2(origin, points, params, collector, counters);
+}
+
 void trace_points_in_lanes(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
                            const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
   // A bounding-box limit walks each ray back from its end: trace_points' scalar loop does it.
-  if (ray_lanes_available() && !params.bbx) trace_avx2(origin, points, params, collector, counters);
-  else trace_points(origin, points, params, collector, counters);
+  if (params.bbx || !ray_lanes_available()) trace_points(origin, points, params, collector, counters);
+  else if (lane_isa_available(LaneIsa::avx512)) trace_avx512(origin, points, params, collector, counters);
+  else trace_avx2(origin, points, params, collector, counters);
 }
 
 }  // namespace octoray::detail
