@@ -7,6 +7,7 @@ target_sources(octoray PRIVATE
   leaf_range.cpp
   lane_feed.cpp
   ray_lanes.cpp
+  ray_lanes_avx512.cpp
   mapper.cpp
   node_update.cpp
   octree.cpp

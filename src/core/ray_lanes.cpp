@@ -11,6 +11,7 @@
 #include "core/lane_bricks.hpp"
 #include "core/lane_feed.hpp"
 #include "core/lane_step.hpp"
+#include "core/ray_lanes_avx512.hpp"
 #include "core/trace_points.hpp"
 
 #include <immintrin.h>
@@ -50,12 +51,12 @@ struct Lanes {
 };
 
 /// The four walks at `field` moved by `order`, blended into `old` where `lanes` is all ones.
-[[gnu::target("avx2"), gnu::always_inline]] inline __m256i next_walks(__m256i old, const uint64_t* field, __m256i order, __m256i lanes) {
+[[gnu::target("avx2")]] inline __m256i next_walks(__m256i old, const uint64_t* field, __m256i order, __m256i lanes) {
   const __m256i walks = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(field));
   return _mm256_blendv_epi8(old, _mm256_permutevar8x32_epi32(walks, order), lanes);
 }
 
-[[gnu::target("avx2"), gnu::always_inline]] inline __m256d next_walks(__m256d old, const double* field, __m256i order, __m256i lanes) {
+[[gnu::target("avx2")]] inline __m256d next_walks(__m256d old, const double* field, __m256i order, __m256i lanes) {
   const __m256i walks = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(field));
   return _mm256_blendv_pd(old, _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(walks, order)),
                           _mm256_castsi256_pd(lanes));
@@ -64,7 +65,7 @@ struct Lanes {
 /// Gives each lane all ones in `lanes` the next ready walk (an inactive one once the points
 /// are used up); the other lanes keep theirs. Four ready walks from the feed, moved into
 /// the lanes' places and blended in: no lane goes through memory.
-[[gnu::target("avx2"), gnu::always_inline]] inline void take_walks(Lanes& v, LaneFeed& feed, __m256i lanes) {
+[[gnu::target("avx2")]] inline void take_walks(Lanes& v, LaneFeed& feed, __m256i lanes) {
   if (feed.ready() < kLanes && !feed.used_up()) feed.fill();
   const int mask = _mm256_movemask_pd(_mm256_castsi256_pd(lanes));
   const __m256i order = _mm256_load_si256(reinterpret_cast<const __m256i*>(kExpandOrder[mask].data()));
@@ -86,14 +87,9 @@ struct Lanes {
   feed.take(static_cast<std::size_t>(std::popcount(static_cast<unsigned>(mask))));
 }
 
-/// The lanes' walk. Always inlined into one function per instruction set below, so each
-/// compiles it for its own registers: with AVX-512VL, 32 of them hold all lanes and
-/// temporaries (AVX2's 16 spilled about a third of the loop to the stack), and the 64-bit
-/// multiply of LaneBricks' hash is one instruction.
-[[gnu::target("avx2"), gnu::always_inline]] inline void walk_lanes(const Eigen::Vector3f& origin,
-                                                                   std::span<const Eigen::Vector3f> points,
-                                                                   const TraversalParams& params,
-                                                                   KeyCollector& collector, RayCounters& counters) {
+[[gnu::target("avx2")]] void trace_avx2(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
+                                        const TraversalParams& params, KeyCollector& collector,
+                                        RayCounters& counters) {
   RayCounters run;
   LaneFeed feed(origin, points, params, run, collector);
   uint64_t sink = 0;
@@ -124,19 +120,6 @@ struct Lanes {
   _mm256_store_si256(reinterpret_cast<__m256i*>(lane_steps), step_counts);
   for (const uint64_t steps_of_lane : lane_steps) run.ray_steps += steps_of_lane;
   counters += run;
-}
-
-[[gnu::target("avx2")]] void trace_avx2(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
-                                        const TraversalParams& params, KeyCollector& collector,
-                                        RayCounters& counters) {
-  walk_lanes(origin, points, params, collector, counters);
-}
-
-[[gnu::target("avx2,avx512f,avx512vl,avx512dq,avx512bw")]] void trace_avx512(const Eigen::Vector3f& origin,
-                                                 std::span<const Eigen::Vector3f> points,
-                                                 const TraversalParams& params, KeyCollector& collector,
-                                                 RayCounters& counters) {
-  walk_lanes(origin, points, params, collector, counters);
 }
 
 }  // namespace
