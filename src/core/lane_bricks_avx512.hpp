@@ -58,8 +58,10 @@ class LaneBricksAvx512 {
     const __m256i offset = _mm256_slli_epi64(
         _mm256_and_si256(_mm256_srli_epi64(hash, 20), _mm256_set1_epi64x(static_cast<long long>(collector_.slot_mask()))),
         4);
+    // Gathered into zeros, not merged into free_bits_: a merge would chain each step's
+    // words to the last step's gather through its latency.
     const __m256i in_slot = _mm256_mmask_i64gather_epi64(_mm256_setzero_si256(), moved, offset, slots, 1);
-    const __m256i slot_brick = _mm256_mmask_i64gather_epi64(free_bits_, moved, offset, slots + 1, 1);
+    const __m256i slot_brick = _mm256_mmask_i64gather_epi64(_mm256_setzero_si256(), moved, offset, slots + 1, 1);
     const __mmask8 hit = _mm256_mask_cmpeq_epi64_mask(moved, in_slot, _mm256_add_epi64(brick, _mm256_set1_epi64x(1)));
     free_bits_ = _mm256_mask_mov_epi64(free_bits_, hit, slot_brick);
     brick_key_ = _mm256_mask_mov_epi64(brick_key_, moved, brick);
