@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The lane walks (AVX2, AVX-512VL, and the dispatch between them) against the serial
+// The lane walks (AVX2, AVX-512, and the dispatch between them) against the serial
 // specification: the same sorted unique updates and the same counters, on rays chosen for the
 // walk's corner cases (voxel borders, axis-aligned and diagonal rays, rays cut at the max range,
 // dropped rays, non-finite points).

@@ -164,7 +164,7 @@ void LaneFeed::fill() {
       next_ = points_.size();
     }
   }
-  std::fill(walks.active + count_, walks.active + count_ + 4, 0);
+  std::fill(walks.active + count_, walks.active + count_ + ReadyWalks::kPastLast, 0);
 }
 
 [[gnu::target("avx2")]] void LaneFeed::set_up_four(const Eigen::Vector3f* points, int point_count) {

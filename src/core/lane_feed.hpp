@@ -22,9 +22,10 @@ namespace octoray::detail {
 /// 64-bit word, a step is +1, -1 or 0 as the 16-bit field at its axis's place.
 struct ReadyWalks {
   static constexpr int kCapacity = 32;
-  /// Four slots past the last walk are always readable and inactive: a lane that reads
-  /// them once the points are used up stops.
-  static constexpr int kSlots = kCapacity + 4;
+  /// Eight slots past the last walk (as many as the widest lanes take at once) are always
+  /// readable and inactive: a lane that reads them once the points are used up stops.
+  static constexpr int kPastLast = 8;
+  static constexpr int kSlots = kCapacity + kPastLast;
   alignas(32) double t_max[3][kSlots];
   alignas(32) double t_delta[3][kSlots];
   alignas(32) double length[kSlots];  ///< the float length, as the walk compares it

@@ -130,8 +130,8 @@ bool ray_lanes_available() {
 }
 
 bool lane_isa_available(LaneIsa isa) {
-  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512bw");
   switch (isa) {
     case LaneIsa::avx2: return ray_lanes_available();
     case LaneIsa::avx512: return avx512;

@@ -15,7 +15,7 @@ namespace octoray::detail {
 /// Whether this CPU runs the AVX2 walk (otherwise trace_points_in_lanes runs trace_points).
 bool ray_lanes_available();
 
-/// The lanes' instruction sets: AVX2, and AVX-512 F/VL/DQ/BW at the same 256-bit width.
+/// The lanes' instruction sets: AVX2 (four rays a step) and AVX-512 F/DQ/BW (eight).
 enum class LaneIsa { avx2, avx512 };
 
 /// Whether this CPU runs the lanes of `isa`.
@@ -26,7 +26,7 @@ bool lane_isa_available(LaneIsa isa);
 void trace_points_with_isa(LaneIsa isa, const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
                            const TraversalParams& params, KeyCollector& collector, RayCounters& counters);
 
-/// trace_points, the same keys and counters, with the rays' walks in AVX-512VL or AVX2 lanes,
+/// trace_points, the same keys and counters, with the rays' walks in AVX-512 or AVX2 lanes,
 /// whichever the CPU has.
 void trace_points_in_lanes(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
                            const TraversalParams& params, KeyCollector& collector, RayCounters& counters);
