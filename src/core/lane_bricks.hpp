@@ -25,7 +25,7 @@ struct BrickBits {
 /// field's low 3 bits spread to every third bit (a byte shuffle), then x, y, z interleaved
 /// as morton_code does. Bits from 16 up are the other fields' spreads, which neither the
 /// word offset nor the bit below reads.
-[[gnu::target("avx2"), gnu::always_inline]] inline __m256i brick_morton(__m256i key) {
+[[gnu::target("avx2")]] inline __m256i brick_morton(__m256i key) {
   const __m256i spread_table = _mm256_setr_epi8(0, 1, 8, 9, 64, 65, 72, 73, 0, 0, 0, 0, 0, 0, 0, 0,  //
                                                 0, 1, 8, 9, 64, 65, 72, 73, 0, 0, 0, 0, 0, 0, 0, 0);
   const __m256i spread =
@@ -34,7 +34,7 @@ struct BrickBits {
 }
 
 /// BrickBits of four keys (16-bit fields x, y, z of a 64-bit lane).
-[[gnu::target("avx2"), gnu::always_inline]] inline BrickBits brick_bits(__m256i key) {
+[[gnu::target("avx2")]] inline BrickBits brick_bits(__m256i key) {
   const __m256i morton = brick_morton(key);
   return {_mm256_and_si256(_mm256_srli_epi64(morton, 3), _mm256_set1_epi64x(0x38)),
           _mm256_sllv_epi64(_mm256_set1_epi64x(1), _mm256_and_si256(morton, _mm256_set1_epi64x(63)))};
@@ -57,7 +57,7 @@ class LaneBricks {
 
   /// Sets the free bit of each key (16-bit fields x, y, z of a 64-bit lane) of the lanes
   /// that are all ones in `emit_lanes`.
-  [[gnu::target("avx2"), gnu::always_inline]] void add_free(__m256i key, __m256i emit_lanes) {
+  [[gnu::target("avx2")]] void add_free(__m256i key, __m256i emit_lanes) {
     const __m256i brick = _mm256_srli_epi16(key, 3);
     const __m256i moved = _mm256_andnot_si256(_mm256_cmpeq_epi64(brick, brick_key_), emit_lanes);
     enter_bricks(brick, moved);
@@ -79,7 +79,7 @@ class LaneBricks {
   /// brick (about every eighth step of a lane, at random): the first probe of all four lanes
   /// by gathers, every step, since a branch on `moved` mispredicts so often that it cost more
   /// than the look-ups. Only lanes whose brick is not in its first slot take the scalar path.
-  [[gnu::target("avx2"), gnu::always_inline]] void enter_bricks(__m256i brick, __m256i moved) {
+  [[gnu::target("avx2")]] void enter_bricks(__m256i brick, __m256i moved) {
     const auto* slots = static_cast<const long long*>(collector_.slot_table());
     const __m256i offset = _mm256_slli_epi64(
         _mm256_and_si256(_mm256_srli_epi64(multiply(brick, KeyCollector::kSlotHashFactor), 20),
@@ -94,9 +94,9 @@ class LaneBricks {
     if (!_mm256_testz_si256(missed, missed)) look_up_missed(brick, missed);
   }
 
-  /// `brick * factor` modulo 2^64 in each lane: GCC's vector multiply, which is one
-  /// instruction where the caller's target has AVX-512DQ/VL and 32-bit products in AVX2.
-  [[gnu::target("avx2"), gnu::always_inline]] static __m256i multiply(__m256i value, uint64_t factor) {
+  /// `brick * factor` modulo 2^64 in each lane (GCC builds it from 32-bit products: AVX2
+  /// has no 64-bit one).
+  [[gnu::target("avx2")]] static __m256i multiply(__m256i value, uint64_t factor) {
     using Lanes64 = uint64_t __attribute__((vector_size(32)));
     return reinterpret_cast<__m256i>(reinterpret_cast<Lanes64>(value) * factor);
   }

@@ -15,7 +15,7 @@ struct LaneAxes {
 
 /// x when t_x < t_y && t_x < t_z, else y when t_y < t_z, else z: the serial walks' choice,
 /// ties included.
-[[gnu::target("avx2"), gnu::always_inline]] inline void choose_axes(LaneAxes& axes, __m256d t_x, __m256d t_y, __m256d t_z) {
+[[gnu::target("avx2")]] inline void choose_axes(LaneAxes& axes, __m256d t_x, __m256d t_y, __m256d t_z) {
   const __m256d x_lt_y = _mm256_cmp_pd(t_x, t_y, _CMP_LT_OQ);
   const __m256d x_lt_z = _mm256_cmp_pd(t_x, t_z, _CMP_LT_OQ);
   const __m256d y_lt_z = _mm256_cmp_pd(t_y, t_z, _CMP_LT_OQ);
@@ -27,7 +27,7 @@ struct LaneAxes {
 /// Takes each lane's step on its axis: t += delta there, and the axis's 16-bit key field +=
 /// its step (a lanes struct with t_x.., d_x.., s_x.. and key, as both walks keep them).
 template <class Lanes>
-[[gnu::target("avx2"), gnu::always_inline]] inline void take_step(Lanes& v, const LaneAxes& axes) {
+[[gnu::target("avx2")]] inline void take_step(Lanes& v, const LaneAxes& axes) {
   // Adding +0.0 leaves the other axes' t as they are (t is never NaN); z, chosen when
   // neither x nor y is, keeps its old t by a blend instead (one instruction fewer).
   v.t_x = _mm256_add_pd(v.t_x, _mm256_and_pd(axes.on_x, v.d_x));
