@@ -20,17 +20,22 @@ struct BrickBits {
   __m256i bit;
 };
 
-/// BrickBits of four keys (16-bit fields x, y, z of a 64-bit lane): KeyCollector's Morton
-/// index inside the brick, each field's low 3 bits spread to every third bit (a byte
-/// shuffle), then x, y, z interleaved as morton_code does.
-[[gnu::target("avx2")]] inline BrickBits brick_bits(__m256i key) {
+/// KeyCollector's Morton index inside the brick of four keys (16-bit fields x, y, z of a
+/// 64-bit lane) in bits 0-8 of each lane, bits 9-15 clear and higher ones not: each
+/// field's low 3 bits spread to every third bit (a byte shuffle), then x, y, z interleaved
+/// as morton_code does. Bits from 16 up are the other fields' spreads, which neither the
+/// word offset nor the bit below reads.
+[[gnu::target("avx2")]] inline __m256i brick_morton(__m256i key) {
   const __m256i spread_table = _mm256_setr_epi8(0, 1, 8, 9, 64, 65, 72, 73, 0, 0, 0, 0, 0, 0, 0, 0,  //
                                                 0, 1, 8, 9, 64, 65, 72, 73, 0, 0, 0, 0, 0, 0, 0, 0);
   const __m256i spread =
       _mm256_shuffle_epi8(spread_table, _mm256_and_si256(key, _mm256_set1_epi64x(0x0000000700070007)));
-  const __m256i morton = _mm256_and_si256(
-      _mm256_or_si256(spread, _mm256_or_si256(_mm256_srli_epi64(spread, 15), _mm256_srli_epi64(spread, 30))),
-      _mm256_set1_epi64x(0x1FF));
+  return _mm256_or_si256(spread, _mm256_or_si256(_mm256_srli_epi64(spread, 15), _mm256_srli_epi64(spread, 30)));
+}
+
+/// BrickBits of four keys (16-bit fields x, y, z of a 64-bit lane).
+[[gnu::target("avx2")]] inline BrickBits brick_bits(__m256i key) {
+  const __m256i morton = brick_morton(key);
   return {_mm256_and_si256(_mm256_srli_epi64(morton, 3), _mm256_set1_epi64x(0x38)),
           _mm256_sllv_epi64(_mm256_set1_epi64x(1), _mm256_and_si256(morton, _mm256_set1_epi64x(63)))};
 }
@@ -42,11 +47,13 @@ class LaneBricks {
  public:
   static constexpr int kLanes = 4;
 
-  [[gnu::target("avx2")]] explicit LaneBricks(KeyCollector& collector)
+  /// Lanes that do not emit OR their bit into `sink`: a word outside this object, which can
+  /// then stay in registers (an object whose address is taken lives in memory).
+  [[gnu::target("avx2")]] LaneBricks(KeyCollector& collector, uint64_t& sink)
       : collector_(collector),
         brick_key_(_mm256_set1_epi64x(-1)),
         free_bits_(_mm256_setzero_si256()),
-        sink_address_(_mm256_set1_epi64x(static_cast<long long>(reinterpret_cast<uintptr_t>(&sink_)))) {}
+        sink_address_(_mm256_set1_epi64x(static_cast<long long>(reinterpret_cast<uintptr_t>(&sink)))) {}
 
   /// Sets the free bit of each key (16-bit fields x, y, z of a 64-bit lane) of the lanes
   /// that are all ones in `emit_lanes`.
@@ -87,13 +94,11 @@ class LaneBricks {
     if (!_mm256_testz_si256(missed, missed)) look_up_missed(brick, missed);
   }
 
-  /// `brick * factor` modulo 2^64 in each lane, from 32-bit products (AVX2 has no 64-bit one).
+  /// `brick * factor` modulo 2^64 in each lane (GCC builds it from 32-bit products: AVX2
+  /// has no 64-bit one).
   [[gnu::target("avx2")]] static __m256i multiply(__m256i value, uint64_t factor) {
-    const __m256i low = _mm256_set1_epi64x(static_cast<long long>(factor & 0xFFFFFFFF));
-    const __m256i high = _mm256_set1_epi64x(static_cast<long long>(factor >> 32));
-    const __m256i cross = _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(value, 32), low),
-                                           _mm256_mul_epu32(value, high));
-    return _mm256_add_epi64(_mm256_mul_epu32(value, low), _mm256_slli_epi64(cross, 32));
+    using Lanes64 = uint64_t __attribute__((vector_size(32)));
+    return reinterpret_cast<__m256i>(reinterpret_cast<Lanes64>(value) * factor);
   }
 
   /// The scalar look-up (KeyCollector::brick_at, which inserts new bricks) for the lanes in
@@ -115,8 +120,6 @@ class LaneBricks {
   /// Each lane's brick (key >> 3 per field; no key's brick at first) and its free words.
   __m256i brick_key_;
   __m256i free_bits_;
-  /// Lanes that do not emit OR their bit into sink_.
-  uint64_t sink_ = 0;
   __m256i sink_address_;
 };
 

@@ -11,6 +11,7 @@
 #include "core/lane_bricks.hpp"
 #include "core/lane_feed.hpp"
 #include "core/lane_step.hpp"
+#include "core/ray_lanes_avx512.hpp"
 #include "core/trace_points.hpp"
 
 #include <immintrin.h>
@@ -91,7 +92,8 @@ struct Lanes {
                                         RayCounters& counters) {
   RayCounters run;
   LaneFeed feed(origin, points, params, run, collector);
-  LaneBricks steps(collector);
+  uint64_t sink = 0;
+  LaneBricks steps(collector, sink);
   Lanes v{};
   take_walks(v, feed, _mm256_set1_epi64x(-1));
   __m256i step_counts = _mm256_setzero_si256();
@@ -127,11 +129,28 @@ bool ray_lanes_available() {
   return available;
 }
 
+bool lane_isa_available(LaneIsa isa) {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512bw");
+  switch (isa) {
+    case LaneIsa::avx2: return ray_lanes_available();
+    case LaneIsa::avx512: return avx512;
+  }
+  return false;
+}
+
+void trace_points_with_isa(LaneIsa isa, const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
+                           const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
+  if (isa == LaneIsa::avx512) trace_avx512(origin, points, params, collector, counters);
+  else trace_avx2(origin, points, params, collector, counters);
+}
+
 void trace_points_in_lanes(const Eigen::Vector3f& origin, std::span<const Eigen::Vector3f> points,
                            const TraversalParams& params, KeyCollector& collector, RayCounters& counters) {
   // A bounding-box limit walks each ray back from its end: trace_points' scalar loop does it.
-  if (ray_lanes_available() && !params.bbx) trace_avx2(origin, points, params, collector, counters);
-  else trace_points(origin, points, params, collector, counters);
+  if (params.bbx || !ray_lanes_available()) trace_points(origin, points, params, collector, counters);
+  else if (lane_isa_available(LaneIsa::avx512)) trace_avx512(origin, points, params, collector, counters);
+  else trace_avx2(origin, points, params, collector, counters);
 }
 
 }  // namespace octoray::detail
