@@ -19,25 +19,20 @@ constexpr NodeRef kRootRef{kRootArena, 0};
 bool detail::OctreeStorage::prune_node(NodeRef ref) {
   const Node& n = node(ref);
   if (n.children == kNoChildren) return false;
-  const uint32_t arena = child_arena(ref);
-  if (arenas[arena].masks[n.children] != 0xFF) return false;
-  const Node* kids = arenas[arena].block_nodes(n.children);
-  for (int i = 0; i < 8; ++i) {
-    // float == as OcTreeNode::operator== compares, so -0.0f equals 0.0f there too.
-    if (kids[i].children != kNoChildren || !(kids[i].log_odds == kids[0].log_odds)) return false;
-  }
+  Arena& arena = arenas[child_arena(ref)];
+  const Node* kids = arena.block_nodes(n.children);
+  if (!children_collapse(arena.masks[n.children], kids)) return false;
   const float value = kids[0].log_odds;
-  arenas[arena].free_block(n.children);
+  arena.free_block(n.children);
   node(ref) = Node{value, kNoChildren};
   return true;
 }
 
 void detail::OctreeStorage::set_max_of_children(NodeRef ref) {
-  const uint8_t mask = child_mask(ref);
-  float max_value = -std::numeric_limits<float>::max();
-  for (int i = 0; i < 8; ++i)
-    if ((mask >> i) & 1) max_value = std::max(max_value, node(child(ref, i)).log_odds);
-  node(ref).log_odds = max_value;
+  const Node& n = node(ref);
+  node(ref).log_odds =
+      n.children == kNoChildren ? -std::numeric_limits<float>::max()
+                                : max_child_log_odds(child_mask(ref), arenas[child_arena(ref)].block_nodes(n.children));
 }
 
 void detail::OctreeStorage::expand_node(NodeRef ref) {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
@@ -21,6 +22,24 @@ struct Node {
   float log_odds = 0.0f;
   uint32_t children = kNoChildren;  ///< block index in the child arena
 };
+
+/// OctoMap's isNodeCollapsible on a block of children: all 8 exist, are leaves and hold one
+/// value (float ==, as OcTreeNode::operator== compares, so -0.0f equals 0.0f).
+inline bool children_collapse(uint8_t mask, const Node* kids) {
+  if (mask != 0xFF) return false;
+  for (int i = 0; i < 8; ++i)
+    if (kids[i].children != kNoChildren || !(kids[i].log_odds == kids[0].log_odds)) return false;
+  return true;
+}
+
+/// OctoMap's getMaxChildLogOdds: the max over the existing children in their order
+/// (std::max keeps the first of equal values).
+inline float max_child_log_odds(uint8_t mask, const Node* kids) {
+  float max_value = -std::numeric_limits<float>::max();
+  for (int i = 0; i < 8; ++i)
+    if ((mask >> i) & 1) max_value = std::max(max_value, kids[i].log_odds);
+  return max_value;
+}
 
 /// Blocks of 8 sibling nodes with a mask of which siblings exist; freed blocks are reused.
 /// Blocks live in chunks of a fixed size: growing copies at most the first chunk, never

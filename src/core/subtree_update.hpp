@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <limits>
 #include <span>
 #include <vector>
 
@@ -33,25 +32,15 @@ struct ArenaBlocks {
 template <class Blocks>
 void prune_or_take_max(Blocks& blocks, Node& node) {
   const uint32_t block = node.children;
-  const unsigned mask = blocks.mask(block);
+  const uint8_t mask = blocks.mask(block);
   const Node* kids = blocks.nodes(block);
-  if (mask == 0xFF) {
-    int equal_leaves = 0;  // float == as OcTreeNode::operator==: -0.0f equals 0.0f
-    while (equal_leaves < 8 && kids[equal_leaves].children == kNoChildren &&
-           kids[equal_leaves].log_odds == kids[0].log_odds)
-      ++equal_leaves;
-    if (equal_leaves == 8) {
-      const float value = kids[0].log_odds;
-      blocks.free(block);
-      node = Node{value, kNoChildren};
-      return;
-    }
+  if (children_collapse(mask, kids)) {
+    const float value = kids[0].log_odds;
+    blocks.free(block);
+    node = Node{value, kNoChildren};
+    return;
   }
-  // The existing children in OctoMap's order: std::max keeps the first of equal values.
-  float max_value = -std::numeric_limits<float>::max();
-  for (unsigned left = mask; left != 0; left &= left - 1)
-    max_value = std::max(max_value, kids[std::countr_zero(left)].log_odds);
-  node.log_odds = max_value;
+  node.log_odds = max_child_log_odds(mask, kids);
 }
 
 /// Applies `updates`, all below `top` (a node at `top_depth` < 15 whose children are in
