@@ -54,6 +54,45 @@ Node& node_of(OctreeStorage& impl, const Piece& piece) {
 /// The updates' bits of a depth-`depth` node's child index.
 int child_shift(int depth) { return 1 + 3 * (kTreeDepth - 1 - depth); }
 
+/// Sorted updates below a depth-`depth` node, by the child they are below.
+struct ChildRanges {
+  std::array<std::span<const VoxelUpdate>, 8> of_child{};
+  uint8_t used = 0;  ///< the children with updates
+};
+
+ChildRanges split_by_child(std::span<const VoxelUpdate> updates, int depth) {
+  const int shift = child_shift(depth);
+  ChildRanges ranges;
+  for (auto begin = updates.begin(); begin != updates.end();) {
+    const uint64_t code = *begin >> shift;
+    const auto end = std::upper_bound(begin, updates.end(), code,
+                                      [&](uint64_t value, VoxelUpdate u) { return value < (u >> shift); });
+    const int pos = static_cast<int>(code & 7);
+    ranges.of_child[static_cast<std::size_t>(pos)] = {&*begin, static_cast<std::size_t>(end - begin)};
+    ranges.used |= uint8_t(1u << pos);
+    begin = end;
+  }
+  return ranges;
+}
+
+/// The children block of a node after add_children, and which children it created.
+struct AddedChildren {
+  uint32_t block;
+  uint8_t created;
+};
+
+/// Makes the children in `used` exist in `children`, a block of `arena` (kNoChildren for a
+/// node without children: a new block). The caller stores the block in its node afterwards:
+/// a new block can move the arena's nodes.
+AddedChildren add_children(Arena& arena, uint32_t children, uint8_t used) {
+  if (children == kNoChildren) return {arena.allocate_block(used, 0.0f), used};  // all new
+  const uint8_t created = used & ~arena.masks[children];
+  arena.masks[children] |= created;
+  for (int pos = 0; pos < 8; ++pos)
+    if ((created >> pos) & 1) arena.node(children * 8 + static_cast<uint32_t>(pos)) = Node{};
+  return {children, created};
+}
+
 /// Makes `piece` a walk, or, when it holds more than `split_updates` updates below an
 /// inner or new node, a joint whose children are planned in turn (created when missing).
 void plan_piece(OctreeStorage& impl, Piece piece, std::size_t split_updates, Plan& plan) {
@@ -66,37 +105,14 @@ void plan_piece(OctreeStorage& impl, Piece piece, std::size_t split_updates, Pla
   const int joint = static_cast<int>(plan.joints.size());
   plan.joints.push_back(Piece{piece.joint, piece.root_child, piece.node, piece.depth, piece.is_new, {}, false});
 
-  const int shift = child_shift(piece.depth);
-  std::array<std::span<const VoxelUpdate>, 8> ranges{};
-  uint8_t used = 0;
-  for (auto begin = piece.updates.begin(); begin != piece.updates.end();) {
-    const uint64_t code = *begin >> shift;
-    const auto end = std::upper_bound(begin, piece.updates.end(), code,
-                                      [&](uint64_t value, VoxelUpdate u) { return value < (u >> shift); });
-    const int pos = static_cast<int>(code & 7);
-    ranges[static_cast<std::size_t>(pos)] = {&*begin, static_cast<std::size_t>(end - begin)};
-    used |= uint8_t(1u << pos);
-    begin = end;
-  }
-
-  Arena& arena = impl.arenas[piece.root_child];
-  uint8_t created = 0;
-  uint32_t block = children;
-  if (block == kNoChildren) {  // a new node: all its children are new
-    block = arena.allocate_block(used, 0.0f);
-    node_of(impl, piece).children = block;
-    created = used;
-  } else {
-    created = used & ~arena.masks[block];
-    arena.masks[block] |= created;
-    for (int pos = 0; pos < 8; ++pos)
-      if ((created >> pos) & 1) arena.node(block * 8 + static_cast<uint32_t>(pos)) = Node{};
-  }
+  const ChildRanges ranges = split_by_child(piece.updates, piece.depth);
+  const AddedChildren added = add_children(impl.arenas[piece.root_child], children, ranges.used);
+  node_of(impl, piece).children = added.block;
   for (int pos = 0; pos < 8; ++pos) {
-    if (!((used >> pos) & 1)) continue;
+    if (!((ranges.used >> pos) & 1)) continue;
     plan_piece(impl,
-               Piece{joint, piece.root_child, block * 8 + static_cast<uint32_t>(pos), piece.depth + 1,
-                     ((created >> pos) & 1) != 0, ranges[static_cast<std::size_t>(pos)], false},
+               Piece{joint, piece.root_child, added.block * 8 + static_cast<uint32_t>(pos), piece.depth + 1,
+                     ((added.created >> pos) & 1) != 0, ranges.of_child[static_cast<std::size_t>(pos)], false},
                split_updates, plan);
   }
 }
@@ -126,25 +142,15 @@ void apply_updates(Octree& tree, std::span<const VoxelUpdate> sorted_updates, bo
       threads > 1 ? std::max(kMinSplitUpdates, sorted_updates.size() / (4 * static_cast<std::size_t>(threads)))
                   : sorted_updates.size();
   Plan plan;
-  const int top_shift = child_shift(0);
-  for (auto begin = sorted_updates.begin(); begin != sorted_updates.end();) {
-    const uint64_t top_index = *begin >> top_shift;
-    const auto end = std::upper_bound(begin, sorted_updates.end(), top_index,
-                                      [&](uint64_t value, VoxelUpdate u) { return value < (u >> top_shift); });
-    const int pos = static_cast<int>(top_index);
-    bool is_new = false;
-    if (!impl.has_children(root_ref)) {  // only a root created just now has no children here
-      impl.root.children = impl.arenas[kTopArena].allocate_block(uint8_t(1u << pos), 0.0f);
-      is_new = true;
-    } else if (!((impl.arenas[kTopArena].masks[impl.root.children] >> pos) & 1)) {
-      impl.arenas[kTopArena].masks[impl.root.children] |= uint8_t(1u << pos);
-      impl.node(impl.child(root_ref, pos)) = Node{};
-      is_new = true;
-    }
-    const Piece root_child{-1, static_cast<uint32_t>(pos), impl.root.children * 8 + static_cast<uint32_t>(pos), 1,
-                           is_new, std::span<const VoxelUpdate>(&*begin, static_cast<std::size_t>(end - begin))};
+  // Only a root created just now has no children here.
+  const ChildRanges top = split_by_child(sorted_updates, 0);
+  const AddedChildren added = add_children(impl.arenas[kTopArena], impl.root.children, top.used);
+  impl.root.children = added.block;
+  for (int pos = 0; pos < 8; ++pos) {
+    if (!((top.used >> pos) & 1)) continue;
+    const Piece root_child{-1, static_cast<uint32_t>(pos), added.block * 8 + static_cast<uint32_t>(pos), 1,
+                           ((added.created >> pos) & 1) != 0, top.of_child[static_cast<std::size_t>(pos)]};
     plan_piece(impl, root_child, split_updates, plan);
-    begin = end;
   }
 
   // A root child's arena is shared where its walks are several, or one that starts below
