@@ -25,9 +25,13 @@ bool has_entry_starting_with(const char* folder, std::string_view prefix) {
 /// loader loads them all, lavapipe with LLVM, 0.05 s of CPU and 47 MiB in every run.
 bool gpu_device_node_present() {
 #if defined(__linux__)
-  std::error_code error;
-  return std::filesystem::exists("/dev/dxg", error) || has_entry_starting_with("/dev/dri", "renderD") ||
-         has_entry_starting_with("/dev", "nvidia");
+  // Looked up once, as the driver probe is: explaining auto's choice asks again.
+  static const bool present = [] {
+    std::error_code error;
+    return std::filesystem::exists("/dev/dxg", error) || has_entry_starting_with("/dev/dri", "renderD") ||
+           has_entry_starting_with("/dev", "nvidia");
+  }();
+  return present;
 #else
   return true;  // no such rule known: ask the drivers
 #endif
