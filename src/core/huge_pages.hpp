@@ -35,12 +35,18 @@ inline void advise_huge_pages(void* data, std::size_t bytes) {
 #endif
 }
 
-/// `bytes` of zeroed memory that starts on a huge page and is advised for them. Mapped, not
-/// taken from malloc: glibc gives a freed block's pages back (the main heap is trimmed) or
-/// grows and shrinks a thread's heap around it (mprotect, then madvise), and a tree whose
-/// chunks were allocated by TBB workers spent more time in those calls than in copying
-/// (from_octomap on 2 threads: 40-58 ms of system time a copy, against 3 ms on 1).
-inline void* map_huge_pages(std::size_t bytes) {
+/// How a mapping gets its pages.
+enum class Paging {
+  on_touch,  ///< 4 KiB pages as they are first written: memory only for what is used
+  huge_now,  ///< huge pages, faulted in at once: for memory that is all written soon
+};
+
+/// `bytes` of zeroed memory that starts on a huge page. Mapped, not taken from malloc:
+/// glibc gives a freed block's pages back (the main heap is trimmed) or grows and shrinks a
+/// thread's heap around it (mprotect, then madvise), and a tree whose chunks were allocated
+/// by TBB workers spent more time in those calls than in copying (from_octomap on 2 threads:
+/// 40-58 ms of system time a copy, against 3 ms on 1).
+inline void* map_pages(std::size_t bytes, Paging paging) {
 #if defined(MADV_HUGEPAGE)
   constexpr std::size_t kPageBytes = 4096;
   const std::size_t mapped = (bytes + kPageBytes - 1) & ~(kPageBytes - 1);
@@ -52,20 +58,22 @@ inline void* map_huge_pages(std::size_t bytes) {
   if (first > begin) munmap(raw, first - begin);
   if (begin + span > first + mapped) munmap(reinterpret_cast<void*>(first + mapped), begin + span - first - mapped);
   void* data = reinterpret_cast<void*>(first);
+  if (paging == Paging::on_touch) return data;
   advise_huge_pages(data, bytes);
 #if defined(MADV_POPULATE_WRITE)
-  // Faulted in now, by one call (Linux 5.14 and later; advice only): a chunk is written soon
-  // after anyway, and threads that took its huge pages one fault at a time while filling
-  // the same mapping ran one after the other (from_octomap on 2 threads: 28-46 ms -> 22 ms).
+  // Faulted in now, by one call (Linux 5.14 and later; advice only): threads that took
+  // the huge pages of one mapping one fault at a time ran one after the other
+  // (from_octomap on 2 threads: 28-46 ms -> 22 ms).
   madvise(data, mapped, MADV_POPULATE_WRITE);
 #endif
   return data;
 #else
+  (void)paging;
   return ::operator new(bytes, std::align_val_t(kHugePageBytes));
 #endif
 }
 
-inline void unmap_huge_pages(void* data, std::size_t bytes) {
+inline void unmap_pages(void* data, std::size_t bytes) {
 #if defined(MADV_HUGEPAGE)
   munmap(data, bytes);
 #else
@@ -84,38 +92,5 @@ void reserve_with_huge_pages(std::vector<T>& v, std::size_t count) {
   fresh.insert(fresh.end(), v.begin(), v.end());
   v.swap(fresh);
 }
-
-/// std::allocator, except that blocks of a huge page or more are mapped by themselves
-/// (map_huge_pages), so a block of whole huge pages is all huge pages.
-template <class T>
-struct HugePageAllocator {
-  using value_type = T;
-
-  HugePageAllocator() = default;
-  template <class U>
-  HugePageAllocator(const HugePageAllocator<U>&) {}  // NOLINT: rebinding, as std::allocator
-
-  T* allocate(std::size_t count) {
-    const std::size_t bytes = count * sizeof(T);
-    if (bytes < kHugePageBytes) return std::allocator<T>().allocate(count);
-    return static_cast<T*>(map_huge_pages(bytes));
-  }
-  void deallocate(T* data, std::size_t count) {
-    if (count * sizeof(T) < kHugePageBytes) return std::allocator<T>().deallocate(data, count);
-    unmap_huge_pages(data, count * sizeof(T));
-  }
-  /// Sizing a vector writes nothing: the octree's chunks are resized to nodes already
-  /// written (ArenaFill) or about to be (Arena::allocate_block).
-  template <class U>
-  void construct(U*) noexcept {}
-  template <class U, class... Args>
-  void construct(U* data, Args&&... args) {
-    ::new (static_cast<void*>(data)) U(std::forward<Args>(args)...);
-  }
-  template <class U>
-  bool operator==(const HugePageAllocator<U>&) const {
-    return true;
-  }
-};
 
 }  // namespace octoray::detail

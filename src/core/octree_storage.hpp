@@ -4,7 +4,7 @@
 
 #include <octoray/octree.hpp>
 
-#include "core/huge_pages.hpp"
+#include "core/chunk_buffer.hpp"
 
 #include <algorithm>
 #include <cstdint>
@@ -42,13 +42,13 @@ inline float max_child_log_odds(uint8_t mask, const Node* kids) {
 }
 
 /// Blocks of 8 sibling nodes with a mask of which siblings exist; freed blocks are reused.
-/// Blocks live in chunks of a fixed size: growing copies at most the first chunk, never
-/// the whole tree, and a small tree keeps a small chunk. A full chunk is one huge page.
+/// Blocks live in chunks of a fixed size (one huge page) that never move once past a small
+/// heap buffer: a chunk grows in place, and a small tree keeps a small chunk.
 struct Arena {
   static constexpr uint32_t kChunkShift = 15;  ///< 32768 blocks = 2 MiB a chunk
   static constexpr uint32_t kChunkBlocks = 1u << kChunkShift;
-  using Chunk = std::vector<Node, HugePageAllocator<Node>>;
-  static_assert(kChunkBlocks * 8 * sizeof(Node) == kHugePageBytes);
+  using Chunk = ChunkBuffer<Node>;
+  static_assert(kChunkBlocks * 8 == Chunk::kMaxSize);
 
   std::vector<Chunk> chunks;
   std::vector<uint8_t> masks;
@@ -70,19 +70,12 @@ struct Arena {
       block = static_cast<uint32_t>(masks.size());
       masks.push_back(0);
       if ((block >> kChunkShift) >= chunks.size()) {
-        // The first chunk grows with a small tree. Later chunks start at an eighth and grow
-        // too: whole, the last chunk of each of the 8 subtrees held 1 MiB unused on average,
-        // and an octoray-mpi rank holds parts of all 8 (docs/distributed.md).
-        const std::size_t capacity = chunks.empty() ? 8 * 64 : kChunkBlocks;  // before emplace_back
-        chunks.emplace_back().reserve(capacity);
+        // A tree that fills one chunk is large: its later chunks are huge pages at once
+        // (at Ouster 0.1 m, 4 KiB pages faulted in one by one cost stage 3 a third more).
+        chunks.emplace_back();
+        if (chunks.size() > 1) chunks.back().reserve(Chunk::kMaxSize);
       }
       Chunk& chunk = chunks.back();
-      // The first chunk grows by a quarter, so that a tree of a few MiB keeps little spare
-      // room; later ones double: each step is fresh memory to fault in and copy (3 steps).
-      if (chunk.size() == chunk.capacity()) {
-        const std::size_t grown = chunks.size() == 1 ? chunk.capacity() + chunk.capacity() / 4 : 2 * chunk.capacity();
-        chunk.reserve(std::min<std::size_t>(8 * kChunkBlocks, (grown + 7) & ~std::size_t{7}));
-      }
       chunk.resize(chunk.size() + 8);
     }
     masks[block] = mask;
@@ -97,7 +90,7 @@ struct Arena {
   std::size_t memory_bytes() const {
     std::size_t bytes = chunks.capacity() * sizeof(Chunk) + masks.capacity() +
                         free_blocks.capacity() * sizeof(uint32_t);
-    for (const auto& chunk : chunks) bytes += chunk.capacity() * sizeof(Node);
+    for (const auto& chunk : chunks) bytes += chunk.memory_bytes();
     return bytes;
   }
 };
