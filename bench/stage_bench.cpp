@@ -78,7 +78,7 @@ void BM_OctorayDedupOnly(benchmark::State& state) {
         scan.origin_world, point, params, [&](const Key& k) { keys.emplace_back(k, false); },
         [&](const Key& k) { keys.emplace_back(k, true); });
   detail::KeyCollector collector;
-  std::vector<detail::VoxelUpdate> updates;
+  detail::UpdateList updates;
   for (auto _ : state) {
     collector.clear();
     updates.clear();

@@ -35,7 +35,7 @@ TEST(BatchUpdate, ShuffledUpdateOrderGivesInsertPointCloudsTree) {
   std::mt19937 rng(11);
   for (const Scan& scan : scans) {
     stage->compute(scan, updates);
-    std::vector<detail::VoxelUpdate> order = updates.updates;
+    detail::UpdateList order = updates.updates;
     std::shuffle(order.begin(), order.end(), rng);
     for (detail::VoxelUpdate u : order) {
       const Key key = key_from_morton(u >> 1);

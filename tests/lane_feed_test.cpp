@@ -27,7 +27,7 @@ uint64_t pack(const uint16_t key[3]) {
 
 struct FedRays {
   std::vector<WalkBits> walks;
-  std::vector<VoxelUpdate> ray_end_updates;  ///< occupied ends and the origin's free key
+  UpdateList ray_end_updates;  ///< occupied ends and the origin's free key
   RayCounters counters;
 };
 
@@ -177,7 +177,7 @@ TEST(LaneFeed, LaneWalksOfEveryMixtureEqualTheSpecification) {
   RayCounters spec_counters, lane_counters;
   trace_points(kEdgeOrigin, points, kEdgeParams, spec_keys, spec_counters);
   trace_points_in_lanes(kEdgeOrigin, points, kEdgeParams, lane_keys, lane_counters);
-  std::vector<VoxelUpdate> spec_updates, lane_updates;
+  UpdateList spec_updates, lane_updates;
   spec_keys.extract_sorted(spec_updates);
   lane_keys.extract_sorted(lane_updates);
   EXPECT_GT(spec_counters.ray_steps, spec_counters.rays);

@@ -17,7 +17,7 @@ namespace octoray::detail {
 namespace {
 
 struct Traced {
-  std::vector<VoxelUpdate> updates;
+  UpdateList updates;
   RayCounters counters;
 };
 

@@ -80,7 +80,7 @@ bool reference_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& en
 }
 
 /// OccupancyOcTreeBase::computeUpdate without a bounding box: the scan's updates, sorted.
-std::vector<VoxelUpdate> reference_updates(const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points,
+UpdateList reference_updates(const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points,
                                            double resolution, double max_range) {
   std::set<uint64_t> free_cells, occupied_cells;
   std::vector<Key> ray;
@@ -100,7 +100,7 @@ std::vector<VoxelUpdate> reference_updates(const Eigen::Vector3f& origin, const 
         for (const Key& key : ray) free_cells.insert(morton_code(key));
     }
   }
-  std::vector<VoxelUpdate> updates;
+  UpdateList updates;
   for (const uint64_t code : free_cells)
     if (!occupied_cells.count(code)) updates.push_back(code << 1);
   for (const uint64_t code : occupied_cells) updates.push_back((code << 1) | 1);
@@ -175,7 +175,7 @@ TEST(SerialWalk, CollectorSetsTheSameBitForAWalkKeyAsForItsKey) {
     key_cursor.add_free(key);
     walk_key_cursor.add_free(WalkKey::of(fields));
   }
-  std::vector<VoxelUpdate> expected, updates;
+  UpdateList expected, updates;
   by_key.extract_sorted(expected);
   by_walk_key.extract_sorted(updates);
   EXPECT_EQ(expected.size(), 3 * 512 + 5000u);
@@ -225,7 +225,7 @@ TEST(SerialWalk, ScanUpdatesEqualAPlainComputeUpdate) {
         KeyCollector collector;
         RayCounters counters;
         trace_points(origin, points, params, collector, counters);
-        std::vector<VoxelUpdate> updates;
+        UpdateList updates;
         collector.extract_sorted(updates);
         ASSERT_TRUE(updates == reference_updates(origin, points, resolution, max_range))
             << "origin " << origin.transpose() << ", resolution " << resolution << ", max range " << max_range;

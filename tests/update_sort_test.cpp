@@ -14,10 +14,10 @@ namespace {
 TEST(UpdateSort, RadixSortEqualsStdSort) {
   std::mt19937_64 rng(3);
   for (const uint64_t spread : {uint64_t{0}, uint64_t{1} << 9, uint64_t{1} << 30, ~uint64_t{0} >> 15}) {
-    std::vector<VoxelUpdate> updates(20000);
+    UpdateList updates(20000);
     const uint64_t base = rng() >> 16;
     for (auto& u : updates) u = spread == 0 ? base : (base + rng() % spread) & (~uint64_t{0} >> 15);
-    std::vector<VoxelUpdate> expected = updates, scratch;
+    UpdateList expected = updates, scratch;
     std::sort(expected.begin(), expected.end());
     radix_sort_updates(updates, scratch);
     EXPECT_EQ(updates, expected) << "spread " << spread;
@@ -26,11 +26,11 @@ TEST(UpdateSort, RadixSortEqualsStdSort) {
 
 TEST(UpdateSort, UniqueKeepsOccupied) {
   const Key a{1, 2, 3}, b{4, 5, 6}, c{7, 8, 9};
-  std::vector<VoxelUpdate> updates = {make_update(a, false), make_update(a, true), make_update(a, false),
+  UpdateList updates = {make_update(a, false), make_update(a, true), make_update(a, false),
                                       make_update(b, false), make_update(b, false), make_update(c, true)};
   std::sort(updates.begin(), updates.end());
   unique_occupied_wins(updates);
-  std::vector<VoxelUpdate> expected = {make_update(a, true), make_update(b, false), make_update(c, true)};
+  UpdateList expected = {make_update(a, true), make_update(b, false), make_update(c, true)};
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(updates, expected);
 }

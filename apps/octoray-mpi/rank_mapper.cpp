@@ -95,7 +95,7 @@ void RankMapper::map(ScanDealer& dealer, const std::function<void(std::uint64_t 
   }
 }
 
-void RankMapper::exchange_and_merge(const std::vector<VoxelUpdate>& updates) {
+void RankMapper::exchange_and_merge(std::span<const VoxelUpdate> updates) {
   const double exchange_before_s = exchange_.seconds();
   const std::uint64_t sent_before = exchange_.bytes_sent();
   exchange_.exchange(updates, shards_, [&](OwnedParts parts) {

@@ -63,7 +63,7 @@ class RankMapper {
  private:
   /// Sends this rank's `updates` to their owners and merges what this rank owns, batch by
   /// batch, in each batch the lower (earlier) sender's scan first.
-  void exchange_and_merge(const std::vector<detail::VoxelUpdate>& updates);
+  void exchange_and_merge(std::span<const detail::VoxelUpdate> updates);
 
   MPI_Comm comm_;
   int rank_ = 0, ranks_ = 1;

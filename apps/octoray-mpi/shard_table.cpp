@@ -27,7 +27,7 @@ int ShardTable::owner(ShardId shard) const {
   return static_cast<int>(h % static_cast<uint64_t>(ranks_));
 }
 
-std::vector<ShardCount> count_by_shard(const ShardTable& table, const std::vector<detail::VoxelUpdate>& sorted) {
+std::vector<ShardCount> count_by_shard(const ShardTable& table, std::span<const detail::VoxelUpdate> sorted) {
   std::vector<ShardCount> counts;
   for (const detail::VoxelUpdate update : sorted) {
     const ShardId shard = table.shard_of(update);

@@ -7,6 +7,7 @@
 #include "core/octree_update.hpp"
 
 #include <cstdint>
+#include <span>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -42,6 +43,6 @@ class ShardTable {
 };
 
 /// Updates per shard of one sorted update list, in shard order.
-std::vector<ShardCount> count_by_shard(const ShardTable& table, const std::vector<detail::VoxelUpdate>& sorted);
+std::vector<ShardCount> count_by_shard(const ShardTable& table, std::span<const detail::VoxelUpdate> sorted);
 
 }  // namespace octoray::mpi

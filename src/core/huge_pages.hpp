@@ -83,10 +83,10 @@ inline void unmap_pages(void* data, std::size_t bytes) {
 }
 
 /// Gives `v` room for `count` elements, in memory advised for huge pages when it is large.
-template <class T>
-void reserve_with_huge_pages(std::vector<T>& v, std::size_t count) {
+template <class T, class Allocator>
+void reserve_with_huge_pages(std::vector<T, Allocator>& v, std::size_t count) {
   if (v.capacity() >= count) return;
-  std::vector<T> fresh;
+  std::vector<T, Allocator> fresh;
   fresh.reserve(count);
   advise_huge_pages(fresh.data(), count * sizeof(T));
   fresh.insert(fresh.end(), v.begin(), v.end());

@@ -114,7 +114,7 @@ std::vector<uint64_t> KeyCollector::brick_codes() const {
   return codes;
 }
 
-void KeyCollector::extract_sorted(std::vector<VoxelUpdate>& out) const {
+void KeyCollector::extract_sorted(UpdateList& out) const {
   const std::vector<uint64_t> codes = brick_codes();
   std::vector<uint32_t> order(codes.size());
   std::iota(order.begin(), order.end(), 0u);

@@ -111,7 +111,7 @@ class KeyCollector {
 
   /// Appends the sorted unique updates of all keys added since clear(); `out` grows once,
   /// by the exact count.
-  void extract_sorted(std::vector<VoxelUpdate>& out) const;
+  void extract_sorted(UpdateList& out) const;
 
  private:
   static std::size_t slot_of(uint64_t packed, std::size_t slot_mask) {

@@ -7,7 +7,11 @@
 #include <octoray/octree.hpp>
 
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
+#include <utility>
+#include <vector>
 
 namespace octoray::detail {
 
@@ -17,6 +21,27 @@ using VoxelUpdate = uint64_t;
 inline VoxelUpdate make_update(const Key& key, bool occupied) {
   return (morton_code(key) << 1) | (occupied ? 1u : 0u);
 }
+
+/// std::allocator, except that resizing a vector leaves its new elements unwritten: update
+/// lists are sized to their count and then filled, and zero-filling them first was a serial
+/// pass over a scan's list (57 MB at Ouster 0.1 m), on a fresh process its first touch.
+template <class T>
+struct UnwrittenAllocator : std::allocator<T> {
+  UnwrittenAllocator() = default;
+  template <class U>
+  UnwrittenAllocator(const UnwrittenAllocator<U>&) {}  // NOLINT: rebinding, as std::allocator
+  template <class U>
+  void construct(U* data) noexcept {
+    ::new (static_cast<void*>(data)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* data, Args&&... args) {
+    ::new (static_cast<void*>(data)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// A scan's voxel updates.
+using UpdateList = std::vector<VoxelUpdate, UnwrittenAllocator<VoxelUpdate>>;
 
 /// Applies one scan's sorted, unique updates: hits add `params.hit`, misses
 /// `params.miss`, with OctoMap's clamping, early exit, expansion and pruning. Subtrees of

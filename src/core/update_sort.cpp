@@ -14,7 +14,7 @@ constexpr int kDigitBits = 11;  // 2048 counters per pass stay in L1
 constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
 }  // namespace
 
-void radix_sort_updates(std::vector<VoxelUpdate>& updates, std::vector<VoxelUpdate>& scratch) {
+void radix_sort_updates(UpdateList& updates, UpdateList& scratch) {
   if (updates.size() < 2) return;
   // One scan's keys share their high Morton bits: only sort the bits that differ.
   uint64_t varying = 0;
@@ -37,7 +37,7 @@ void radix_sort_updates(std::vector<VoxelUpdate>& updates, std::vector<VoxelUpda
   }
 }
 
-void unique_occupied_wins(std::vector<VoxelUpdate>& sorted_updates) {
+void unique_occupied_wins(UpdateList& sorted_updates) {
   // Equal keys are adjacent with the free update (bit 0 clear) first: keep the last.
   std::size_t kept = 0;
   for (std::size_t i = 0; i < sorted_updates.size(); ++i) {

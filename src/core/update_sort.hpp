@@ -11,9 +11,9 @@
 namespace octoray::detail {
 
 /// Sorts ascending; `scratch` is reused memory of the same size.
-void radix_sort_updates(std::vector<VoxelUpdate>& updates, std::vector<VoxelUpdate>& scratch);
+void radix_sort_updates(UpdateList& updates, UpdateList& scratch);
 
 /// On sorted updates: keeps one update per key, occupied when any of them is.
-void unique_occupied_wins(std::vector<VoxelUpdate>& sorted_updates);
+void unique_occupied_wins(UpdateList& sorted_updates);
 
 }  // namespace octoray::detail

@@ -17,7 +17,7 @@
 namespace octoray::detail {
 
 struct ScanUpdates {
-  std::vector<VoxelUpdate> updates;  ///< sorted, unique keys; bit 0 set for occupied
+  UpdateList updates;  ///< sorted, unique keys; bit 0 set for occupied
   RayCounters counters;
   double device_traverse_s = 0.0;  ///< GPU time of the traversal kernels (Vulkan only)
   double device_compact_s = 0.0;   ///< GPU time of the compaction kernel (Vulkan only)

@@ -256,7 +256,7 @@ class VulkanStage final : public UpdateStage {
   std::size_t max_slots_ = kMinSlots;
   std::size_t active_slots_ = kMinSlots;
   std::size_t last_unique_ = 0;
-  std::vector<VoxelUpdate> scratch_;
+  UpdateList scratch_;
 };
 
 }  // namespace
