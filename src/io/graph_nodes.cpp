@@ -28,7 +28,7 @@ constexpr std::uint64_t kIdBytes = 4;
 constexpr std::uint64_t kNodeTailBytes = kTranslationBytes + kRotationBytes + kIdBytes;
 constexpr std::uint64_t kMinNodeBytes = 4 + kNodeTailBytes;
 // Points decoded per read; bounds the raw buffer whatever the scan size.
-constexpr std::uint64_t kPointsPerChunk = 1 << 16;
+constexpr std::uint64_t kPointsPerChunk = 1 << 12;
 
 double double_at(const unsigned char* bytes) {
   double value;
