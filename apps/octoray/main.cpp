@@ -4,7 +4,29 @@
 
 #include <iostream>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+namespace {
+
+/// glibc gives freed memory back to the kernel when a heap's free top grows past a
+/// threshold, and the next allocation takes fresh zero pages, one fault each. The reader
+/// thread allocates every scan's points and the mapping frees them: its heap was trimmed
+/// and refilled scan after scan (perf, indoor log at 0.2 m: the reader's writes into new
+/// points 7 % of the process, faults 5 %). Blocks below 32 MiB come from the heaps, and
+/// freed memory stays with the process until 256 MiB of it is free.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  keep_freed_memory();
   CLI::App app{"octoray: OctoMap-exact parallel occupancy mapping"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "octoray " OCTORAY_VERSION);
