@@ -72,6 +72,9 @@ std::unique_ptr<ScanSource> open_scan_source(const std::filesystem::path& path,
 /// @brief `source` read one scan ahead on a thread of its own, so that reading the next
 /// scan overlaps mapping this one. The scans and errors come out as `source` gives them,
 /// an error only once the scans before it were taken; `source` is used by that thread only.
+/// With glibc, a program that frees the scans as it maps them may want to keep freed memory
+/// (`mallopt(M_TRIM_THRESHOLD, ...)` with `M_MMAP_THRESHOLD`, as the octoray CLI does): else
+/// the reader's heap is given back and faulted in again for every scan.
 std::unique_ptr<ScanSource> read_ahead(std::unique_ptr<ScanSource> source);
 
 }  // namespace octoray
