@@ -5,6 +5,7 @@ target_sources(octoray PRIVATE
   config.cpp
   key_collector.cpp
   leaf_range.cpp
+  free_word_log.cpp
   lane_feed.cpp
   ray_lanes.cpp
   ray_lanes_avx512.cpp

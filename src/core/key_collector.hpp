@@ -42,8 +42,11 @@ class KeyCollector {
 
   /// The slot table as the AVX2 lanes read it (lane_bricks.hpp): slot i, 16 bytes at
   /// byte 16 i, holds packed + 1 (0 when empty) and then its Brick*; a brick's first probe
-  /// is slot (packed * kSlotHashFactor >> 20) & slot_mask(). Valid until the next insertion.
+  /// is slot (packed * kSlotHashFactor >> kSlotHashShift) & slot_mask(). Valid until the next
+  /// insertion. The product's bits from 32 up depend on every field (bits 20-31, the first
+  /// choice, did not on z: bricks stacked in z all shared a first slot).
   static constexpr uint64_t kSlotHashFactor = 0x9E3779B97F4A7C15ull;
+  static constexpr int kSlotHashShift = 32;
   const void* slot_table() const { return slots_.data(); }
   std::size_t slot_mask() const { return slot_mask_; }
 
@@ -115,7 +118,7 @@ class KeyCollector {
 
  private:
   static std::size_t slot_of(uint64_t packed, std::size_t slot_mask) {
-    return static_cast<std::size_t>((packed * kSlotHashFactor) >> 20) & slot_mask;
+    return static_cast<std::size_t>((packed * kSlotHashFactor) >> kSlotHashShift) & slot_mask;
   }
   static uint64_t packed_brick(const Key& key) {
     return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 16) | ((uint64_t{key.z} >> 3) << 32);

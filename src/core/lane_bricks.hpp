@@ -82,7 +82,7 @@ class LaneBricks {
   [[gnu::target("avx2")]] void enter_bricks(__m256i brick, __m256i moved) {
     const auto* slots = static_cast<const long long*>(collector_.slot_table());
     const __m256i offset = _mm256_slli_epi64(
-        _mm256_and_si256(_mm256_srli_epi64(multiply(brick, KeyCollector::kSlotHashFactor), 20),
+        _mm256_and_si256(_mm256_srli_epi64(multiply(brick, KeyCollector::kSlotHashFactor), KeyCollector::kSlotHashShift),
                          _mm256_set1_epi64x(static_cast<long long>(collector_.slot_mask()))),
         4);
     const __m256i in_slot = _mm256_i64gather_epi64(slots, offset, 1);

@@ -16,7 +16,7 @@
 
 #include "core/ray_lanes_avx512.hpp"
 
-#include "core/lane_bricks_avx512.hpp"
+#include "core/lane_words_avx512.hpp"
 #include "core/lane_feed.hpp"
 
 #include <bit>
@@ -67,8 +67,8 @@ struct Lanes {
     KeyCollector& collector, RayCounters& counters) {
   RayCounters run;
   LaneFeed feed(origin, points, params, run, collector);
-  uint64_t sink = 0;
-  LaneBricksAvx512 steps(collector, sink);
+  FreeWordLog log(collector);
+  LaneWordsAvx512 steps(log);
   Lanes v{};
   take_walks(v, feed, 0xFF);
   __m512i step_counts = _mm512_setzero_si512();
@@ -89,14 +89,14 @@ struct Lanes {
     const __m512d t_min = _mm512_min_pd(_mm512_min_pd(v.t_x, v.t_y), v.t_z);
     const __mmask8 done = _kor_mask8(_mm512_cmpeq_epi64_mask(v.key, v.target),
                                      _mm512_cmp_pd_mask(t_min, v.length, _CMP_GT_OQ));
-    // Nearly every step emits in some lane: no branch on it (lanes that do not emit write
-    // to the sink), and each lane counts its steps.
+    // Each lane counts its steps.
     const __mmask8 emit_lanes = _kandn_mask8(done, v.active);
     steps.add_free(v.key, emit_lanes);
     step_counts = _mm512_mask_add_epi64(step_counts, emit_lanes, step_counts, one);
     const __mmask8 ending_lanes = _kand_mask8(done, v.active);
     if (ending_lanes != 0) take_walks(v, feed, ending_lanes);
   }
+  steps.finish();
   alignas(64) uint64_t lane_steps[kLanes];
   _mm512_store_si512(reinterpret_cast<__m512i*>(lane_steps), step_counts);
   for (const uint64_t steps_of_lane : lane_steps) run.ray_steps += steps_of_lane;
