@@ -95,5 +95,30 @@ TEST(RayLanes, BordersAxesDropsAndNonFinitePoints) {
   }
 }
 
+TEST(RayLanes, LanesSharingAWordInOneStepKeepEveryBit) {
+  if (!ray_lanes_available()) GTEST_SKIP() << "no AVX2 on this CPU: the stage runs the specification itself";
+  // The origin voxel is the first of its 4x4x4 word (keys 32768 + 0..3 per axis), so rays
+  // along these directions, taken by the lanes together, set different bits of that word in
+  // the same steps and leave it in the same step: each lane's bits must reach the word, as
+  // they would not through a scatter of the lanes' words.
+  const Eigen::Vector3f origin(0.05f, 0.05f, 0.05f);
+  const std::vector<Eigen::Vector3f> directions = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, 0, 1},
+                                                   {0, 1, 1}, {1, 1, 1}, {2, 1, 0}, {0, 2, 1}, {1, 0, 2}};
+  std::vector<Eigen::Vector3f> leaving, ending;
+  for (int repeat = 0; repeat < 3; ++repeat)
+    for (const Eigen::Vector3f& direction : directions) leaving.push_back(origin + 0.6f * direction);
+  // Rays that end inside the word, 1 to 3 voxels out: a lane's next ray then goes on in the
+  // word its last one left unwritten.
+  for (int length = 1; length <= 3; ++length)
+    for (const Eigen::Vector3f& direction : directions)
+      ending.push_back(origin + 0.1f * static_cast<float>(length) * direction);
+  expect_same(origin, leaving, 0.1, -1.0);
+  expect_same(origin, ending, 0.1, -1.0);
+  std::vector<Eigen::Vector3f> both = ending;
+  both.insert(both.end(), leaving.begin(), leaving.end());
+  expect_same(origin, both, 0.1, -1.0);
+  expect_same(origin, both, 0.1, 0.35);  // cut inside the word
+}
+
 }  // namespace
 }  // namespace octoray::detail
