@@ -40,15 +40,6 @@ class KeyCollector {
     return slot.packed_plus_one == packed + 1 ? *slot.brick : find_or_insert(packed);
   }
 
-  /// The slot table as the AVX2 lanes read it (lane_bricks.hpp): slot i, 16 bytes at
-  /// byte 16 i, holds packed + 1 (0 when empty) and then its Brick*; a brick's first probe
-  /// is slot (packed * kSlotHashFactor >> kSlotHashShift) & slot_mask(). Valid until the next
-  /// insertion. The product's bits from 32 up depend on every field (bits 20-31, the first
-  /// choice, did not on z: bricks stacked in z all shared a first slot).
-  static constexpr uint64_t kSlotHashFactor = 0x9E3779B97F4A7C15ull;
-  static constexpr int kSlotHashShift = 32;
-  const void* slot_table() const { return slots_.data(); }
-  std::size_t slot_mask() const { return slot_mask_; }
 
   /// Adds keys through a brick pointer of its own: a local Cursor stays in registers in a
   /// ray walk, where the collector's members would be reloaded after every bit store.
@@ -117,8 +108,11 @@ class KeyCollector {
   void extract_sorted(std::vector<VoxelUpdate>& out) const;
 
  private:
+  /// A brick's first probe: bits from 32 up of a Fibonacci product, which depend on every
+  /// field (bits 20-31, the first choice, did not on z: bricks stacked in z all shared a
+  /// first slot and went on to find_or_insert's probes).
   static std::size_t slot_of(uint64_t packed, std::size_t slot_mask) {
-    return static_cast<std::size_t>((packed * kSlotHashFactor) >> kSlotHashShift) & slot_mask;
+    return static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ull) >> 32) & slot_mask;
   }
   static uint64_t packed_brick(const Key& key) {
     return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 16) | ((uint64_t{key.z} >> 3) << 32);

@@ -7,6 +7,7 @@
 #include "core/lane_feed.hpp"
 
 #include "core/lane_bricks.hpp"
+#include "core/lane_words.hpp"
 
 #include <immintrin.h>
 
@@ -20,23 +21,6 @@ namespace octoray::detail {
 namespace {
 
 static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are read as packed x, y, z floats");
-
-/// For a mask of four lanes, the 32-bit indices that move its lanes' 64-bit values, in
-/// lane order, to the first places.
-constexpr std::array<std::array<int32_t, 8>, 16> make_compress_order() {
-  std::array<std::array<int32_t, 8>, 16> order{};
-  for (int mask = 0; mask < 16; ++mask) {
-    int place = 0;
-    for (int lane = 0; lane < 4; ++lane) {
-      if (!((mask >> lane) & 1)) continue;
-      order[mask][2 * place] = 2 * lane;
-      order[mask][2 * place + 1] = 2 * lane + 1;
-      ++place;
-    }
-  }
-  return order;
-}
-alignas(32) constexpr std::array<std::array<int32_t, 8>, 16> kCompressOrder = make_compress_order();
 
 [[gnu::target("avx2")]] inline __m256d widen_mask(__m128 mask) {
   return _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_castps_si128(mask)));
@@ -71,8 +55,7 @@ struct AxisKeys {
 /// Stores the 64-bit lanes of `value` chosen by `mask` at `out`, in lane order (four
 /// slots written).
 [[gnu::target("avx2")]] inline void store_compressed(void* out, __m256i value, int mask) {
-  const __m256i order = _mm256_load_si256(reinterpret_cast<const __m256i*>(kCompressOrder[mask].data()));
-  _mm256_storeu_si256(static_cast<__m256i*>(out), _mm256_permutevar8x32_epi32(value, order));
+  _mm256_storeu_si256(static_cast<__m256i*>(out), compress(value, mask));
 }
 
 [[gnu::target("avx2")]] inline void store_compressed(double* out, __m256d value, int mask) {
@@ -80,8 +63,8 @@ struct AxisKeys {
 }
 
 /// Sets the occupied bit of each key (16-bit fields x, y, z) of the lanes set in `lanes`.
-/// Brick and bit in registers, as LaneBricks finds a free key's; a scan's consecutive
-/// points mostly share a brick, `last` remembers it.
+/// Brick and bit in registers (brick_bits); a scan's consecutive points mostly share a
+/// brick, `last` remembers it.
 template <class LastBrick>
 [[gnu::target("avx2")]] void add_occupied(KeyCollector& collector, LastBrick& last, __m256i key, int lanes) {
   alignas(32) uint64_t brick[4], word_offset[4], bit[4];

@@ -8,9 +8,9 @@
 // in trace_points.
 #include "core/ray_lanes.hpp"
 
-#include "core/lane_bricks.hpp"
 #include "core/lane_feed.hpp"
 #include "core/lane_step.hpp"
+#include "core/lane_words.hpp"
 #include "core/ray_lanes_avx512.hpp"
 #include "core/trace_points.hpp"
 
@@ -92,8 +92,8 @@ struct Lanes {
                                         RayCounters& counters) {
   RayCounters run;
   LaneFeed feed(origin, points, params, run, collector);
-  uint64_t sink = 0;
-  LaneBricks steps(collector, sink);
+  FreeWordLog log(collector);
+  LaneWords steps(log);
   Lanes v{};
   take_walks(v, feed, _mm256_set1_epi64x(-1));
   __m256i step_counts = _mm256_setzero_si256();
@@ -108,14 +108,14 @@ struct Lanes {
     const __m256d t_min = _mm256_min_pd(_mm256_min_pd(v.t_x, v.t_y), v.t_z);
     const __m256d beyond = _mm256_cmp_pd(t_min, v.length, _CMP_GT_OQ);
     const __m256i done = _mm256_or_si256(at_target, _mm256_castpd_si256(beyond));
-    // Nearly every step emits in some lane: no branch on it (lanes that do not emit write
-    // to LaneBricks' sink), and each lane counts its steps (subtracting all ones adds 1).
+    // Each lane counts its steps (subtracting all ones adds 1).
     const __m256i emit_lanes = _mm256_andnot_si256(done, v.active);
     steps.add_free(v.key, emit_lanes);
     step_counts = _mm256_sub_epi64(step_counts, emit_lanes);
     const __m256i ending_lanes = _mm256_and_si256(done, v.active);
     if (!_mm256_testz_si256(ending_lanes, ending_lanes)) take_walks(v, feed, ending_lanes);
   }
+  steps.finish();
   alignas(32) uint64_t lane_steps[kLanes];
   _mm256_store_si256(reinterpret_cast<__m256i*>(lane_steps), step_counts);
   for (const uint64_t steps_of_lane : lane_steps) run.ray_steps += steps_of_lane;
