@@ -3,7 +3,7 @@
 // ORs its steps' free bits into a register word while it stays in one 64-bit word of a
 // brick, and appends that word to a FreeWordLog when it steps out, the lanes leaving in a
 // step moved into consecutive slots by one permute. No brick look-up and no scalar OR per
-// step: the gathers of every lane's first probe and the four ORs cost more than the walk.
+// step, where the old lanes gathered every lane's first probe and made four ORs.
 #pragma once
 
 #include "core/free_word_log.hpp"

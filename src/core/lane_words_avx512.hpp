@@ -3,8 +3,8 @@
 // word while it stays in one 64-bit word of a brick, and appends that word to a
 // FreeWordLog when it steps out (about every fourth step), the lanes leaving in a step
 // compressed into consecutive slots. A step costs register operations and two stores: no
-// brick look-up (a gather of eight lanes every step cost more than the whole walk) and no
-// scalar OR per lane.
+// brick look-up (the gathers of eight lanes' first probes every step were the old loop's
+// largest cost) and no scalar OR per lane.
 // A lane's word outlives its ray: a lane's next ray often starts in the word where its last
 // one began (a scan's rays fan out from one origin).
 #pragma once
