@@ -34,20 +34,20 @@ void append_keys(FreeWordLog& log, const std::vector<Key>& keys, std::size_t per
   }
 }
 
-std::vector<VoxelUpdate> logged(const std::vector<Key>& keys, std::size_t per_append) {
+UpdateList logged(const std::vector<Key>& keys, std::size_t per_append) {
   KeyCollector collector;
   FreeWordLog log(collector);
   append_keys(log, keys, per_append);
   log.write_to_bricks();
-  std::vector<VoxelUpdate> updates;
+  UpdateList updates;
   collector.extract_sorted(updates);
   return updates;
 }
 
-std::vector<VoxelUpdate> added(const std::vector<Key>& keys) {
+UpdateList added(const std::vector<Key>& keys) {
   KeyCollector collector;
   for (const Key& key : keys) collector.add_free(key);
-  std::vector<VoxelUpdate> updates;
+  UpdateList updates;
   collector.extract_sorted(updates);
   return updates;
 }
@@ -63,7 +63,7 @@ TEST(FreeWordLog, WordsReachTheirBricksAsAddFreeWould) {
   keys.push_back(Key{32776, 32768, 32768}), keys.push_back(Key{32768, 32776, 32768});
   keys.push_back(Key{32768, 32768, 32776}), keys.push_back(Key{0, 65535, 12345});
   keys.push_back(keys.front());  // the same bit again
-  const std::vector<VoxelUpdate> expected = added(keys);
+  const UpdateList expected = added(keys);
   for (const std::size_t per_append : {std::size_t{1}, std::size_t{3}, FreeWordLog::kStepSlots})
     EXPECT_TRUE(logged(keys, per_append) == expected) << per_append << " words an append";
 }
@@ -74,7 +74,7 @@ TEST(FreeWordLog, MoreWordsThanTheLogHolds) {
   std::vector<Key> keys;
   for (std::size_t i = 0; i < 5 * FreeWordLog::kCapacity + 3; ++i)
     keys.push_back(Key{uint16_t(32768 + offset(rng)), uint16_t(32768 + offset(rng)), uint16_t(32768 + offset(rng) / 8)});
-  const std::vector<VoxelUpdate> expected = added(keys);
+  const UpdateList expected = added(keys);
   EXPECT_TRUE(logged(keys, FreeWordLog::kStepSlots) == expected);
   EXPECT_TRUE(logged(keys, 5) == expected);
 }
