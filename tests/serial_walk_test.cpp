@@ -169,7 +169,8 @@ TEST(SerialWalk, CollectorSetsTheSameBitForAWalkKeyAsForItsKey) {
       keys.push_back(Key{uint16_t(base + (local & 7)), uint16_t(base + ((local >> 3) & 7)), uint16_t(base + (local >> 6))});
   for (int i = 0; i < 5000; ++i) keys.push_back(Key{uint16_t(rng()), uint16_t(rng()), uint16_t(rng())});
   KeyCollector by_key, by_walk_key;
-  KeyCollector::Cursor key_cursor(by_key), walk_key_cursor(by_walk_key);
+  KeyCollector::Cursor key_cursor(by_key);
+  KeyCollector::WalkCursor walk_key_cursor(by_walk_key);
   for (const Key& key : keys) {
     const uint16_t fields[3] = {key.x, key.y, key.z};
     key_cursor.add_free(key);

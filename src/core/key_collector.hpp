@@ -47,24 +47,14 @@ class KeyCollector {
   const void* slot_table() const { return slots_.data(); }
   std::size_t slot_mask() const { return slot_mask_; }
 
-  /// Adds keys through a brick pointer of its own: a local Cursor stays in registers in a
-  /// ray walk, where the collector's members would be reloaded after every bit store.
-  /// Several cursors may add to one collector.
+  /// Adds keys through a brick pointer of its own: a local Cursor stays in registers, where
+  /// the collector's members would be reloaded after every bit store. Several cursors (and
+  /// walk cursors) may add to one collector.
   class Cursor {
    public:
     explicit Cursor(KeyCollector& collector) : collector_(collector) {}
     void add_free(const Key& key) { set_bit(brick_for(key).free_bits, key); }
     void add_occupied(const Key& key) { set_bit(brick_for(key).occupied_bits, key); }
-    /// add_free for a ray walk's key: a step costs a compare and a bit; the key is unpacked
-    /// and its brick looked up only when the walk enters another brick (about every eighth step).
-    void add_free(const WalkKey& key) {
-      if ((key.fields ^ walk_entry_) & kAboveBrick) {
-        walk_brick_ = &collector_.brick_at(walk_packed_brick(key));
-        walk_entry_ = key.fields;
-      }
-      const unsigned local = kLocalMorton[local_index(key)];
-      walk_brick_->free_bits[local >> 6] |= uint64_t{1} << (local & 63);
-    }
 
    private:
     Brick& brick_for(const Key& key) {
@@ -75,6 +65,29 @@ class KeyCollector {
       }
       return *brick_;
     }
+    KeyCollector& collector_;
+    uint64_t packed_ = ~uint64_t{0};
+    Brick* brick_ = nullptr;
+  };
+
+  /// Adds one ray walk's free keys (WalkKey, ray_keys.hpp): a step costs a compare and a
+  /// bit; the key is unpacked and its brick looked up only when the walk enters another brick
+  /// (about every eighth step). A local of the walk, so that its state stays in registers:
+  /// a member of a longer-lived object would be reloaded after every bit store (a uint64_t
+  /// store may alias it).
+  class WalkCursor {
+   public:
+    explicit WalkCursor(KeyCollector& collector) : collector_(collector) {}
+    void add_free(const WalkKey& key) {
+      if ((key.fields ^ entry_) & kAboveBrick) {
+        brick_ = &collector_.brick_at(packed_brick(key.key()));
+        entry_ = key.fields;
+      }
+      const unsigned local = kLocalMorton[local_index(key)];
+      brick_->free_bits[local >> 6] |= uint64_t{1} << (local & 63);
+    }
+
+   private:
     /// (x & 7) | (y & 7) << 3 | (z & 7) << 6 of a WalkKey by one multiply: the low 3 bits
     /// of its fields (bits 0, 21, 42) shifted by 48, 30 and 12 land in bits 48-50, 51-53 and
     /// 54-56; the other six shifted copies fall below bit 48 or beyond bit 63, all in bits of
@@ -88,14 +101,10 @@ class KeyCollector {
     /// The bits of a WalkKey's fields above the low 3: its brick.
     static constexpr uint64_t kAboveBrick = ~((uint64_t{7}) | (uint64_t{7} << WalkKey::kFieldBits) |
                                               (uint64_t{7} << (2 * WalkKey::kFieldBits)));
-    static uint64_t walk_packed_brick(const WalkKey& key) { return KeyCollector::packed_brick(key.key()); }
     KeyCollector& collector_;
-    uint64_t packed_ = ~uint64_t{0};
+    /// The walk key that entered the brick; all ones differ from every WalkKey (whose bit 63 is 0).
+    uint64_t entry_ = ~uint64_t{0};
     Brick* brick_ = nullptr;
-    /// The walk's brick apart from the Key brick above (a ray's ends, one look-up each), and
-    /// the walk key that entered it; all ones differ from every WalkKey (whose bit 63 is 0).
-    uint64_t walk_entry_ = ~uint64_t{0};
-    Brick* walk_brick_ = nullptr;
   };
 
   /// Forgets all keys, keeping the memory for the next scan.

@@ -99,9 +99,9 @@ enum class RayStart { dropped, empty, walk };
 }
 
 /// computeRayKeys' loop: `emit_free(walk_key)` for each voxel after the origin's (its Key is
-/// walk_key.key(); the collector takes the WalkKey itself).
+/// walk_key.key(); the collector takes the WalkKey itself). Returns how many it emitted.
 template <class EmitFree>
-[[gnu::always_inline]] inline void walk_ray(const RayWalk& walk, EmitFree&& emit_free) {
+[[gnu::always_inline]] inline uint64_t walk_ray(const RayWalk& walk, EmitFree&& emit_free) {
   // The walk in scalars: an array indexed by `dim` would go through memory every step.
   WalkKey key = WalkKey::of(walk.key);
   const WalkKey target = WalkKey::of(walk.target);
@@ -126,11 +126,18 @@ template <class EmitFree>
       key.fields += step_z;
       t_z += walk.t_delta[2];
     }
-    if (key == target) return;
+    if (key == target) break;
     // Rounding can carry the walk past the end voxel: stop once beyond the ray's length.
-    if (std::min(std::min(t_x, t_y), t_z) > length) return;
+    if (std::min(std::min(t_x, t_y), t_z) > length) break;
     emit_free(key);
   }
+  // Counted once here rather than at every step: each step moves one axis one voxel in its
+  // direction, so the steps are the key's distance from the origin's, the last one not emitted.
+  const WalkKey origin = WalkKey::of(walk.key);
+  uint64_t steps = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    steps += static_cast<uint64_t>(walk.step[axis] * (key.field(axis) - origin.field(axis)));
+  return steps - 1;
 }
 
 /// Calls `emit_free(key)` for each free key of the ray, origin voxel first; false when the

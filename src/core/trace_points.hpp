@@ -11,6 +11,14 @@
 
 namespace octoray::detail {
 
+/// walk_ray into `collector`, out of the loop over points: alone, the walk has the registers
+/// to itself, where inlined there that loop's values push the walk's onto the stack.
+/// Returns how many free keys it added.
+[[gnu::noinline]] inline uint64_t walk_free_keys(const RayWalk& walk, KeyCollector& collector) {
+  KeyCollector::WalkCursor cursor(collector);
+  return walk_ray(walk, [&](const WalkKey& key) { cursor.add_free(key); });
+}
+
 /// OctoMap's computeUpdate for each finite point of `points` from a finite `origin`: the
 /// free keys and occupied endpoints go into `collector`, the counts are added to `counters`.
 /// It is trace_point for each point, with two keys computed once instead of twice (the keys
@@ -43,11 +51,7 @@ inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::V
     if (start != RayStart::walk) continue;
     if (!origin_added) cursor.add_free(*origin_key);
     origin_added = true;
-    ++run.ray_steps;
-    walk_ray(walk, [&](const WalkKey& key) {
-      cursor.add_free(key);
-      ++run.ray_steps;
-    });
+    run.ray_steps += 1 + walk_free_keys(walk, collector);
   }
   counters += run;
 }

@@ -30,6 +30,8 @@ struct WalkKey {
   static uint64_t step_of(int axis, int step) {
     return static_cast<uint64_t>(static_cast<int64_t>(step)) << (kFieldBits * axis);
   }
+  /// The field of `axis`, the key plus 2^18 unwrapped.
+  int64_t field(int axis) const { return static_cast<int64_t>((fields >> (kFieldBits * axis)) & kFieldMask); }
   uint16_t coordinate(int axis) const { return static_cast<uint16_t>(fields >> (kFieldBits * axis)); }
   Key key() const { return Key{coordinate(0), coordinate(1), coordinate(2)}; }
   bool operator==(const WalkKey&) const = default;
