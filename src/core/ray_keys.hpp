@@ -109,27 +109,35 @@ template <class EmitFree>
                  step_z = WalkKey::step_of(2, walk.step[2]);
   double t_x = walk.t_max[0], t_y = walk.t_max[1], t_z = walk.t_max[2];
   const double length = walk.length;  // OctoMap compares its double tMax with the float length
-  while (true) {
-    // OctoMap's choice of dim, its nested ifs: the smallest tMax, ties to the higher axis.
+  // OctoMap's step, its nested ifs: the axis of the smallest tMax moves, ties to the higher
+  // axis; false, not moving, when that tMax is beyond `limit`.
+  const auto step = [&](double limit) {
     if (t_x < t_y) {
       if (t_x < t_z) {
+        if (t_x > limit) return false;
         key.fields += step_x;
         t_x += walk.t_delta[0];
-      } else {
-        key.fields += step_z;
-        t_z += walk.t_delta[2];
+        return true;
       }
     } else if (t_y < t_z) {
+      if (t_y > limit) return false;
       key.fields += step_y;
       t_y += walk.t_delta[1];
-    } else {
-      key.fields += step_z;
-      t_z += walk.t_delta[2];
+      return true;
     }
-    if (key == target) break;
-    // Rounding can carry the walk past the end voxel: stop once beyond the ray's length.
-    if (std::min(std::min(t_x, t_y), t_z) > length) break;
-    emit_free(key);
+    if (t_z > limit) return false;
+    key.fields += step_z;
+    t_z += walk.t_delta[2];
+    return true;
+  };
+  step(std::numeric_limits<double>::infinity());  // OctoMap's first step, checked only after
+  // After a step OctoMap stops at the end key, or, as rounding can carry the walk past it,
+  // once min(tMax) is beyond the ray's length; else it adds the key. That min is the tMax
+  // of the axis that steps next (no tMax is NaN), so the next step's choice tests it.
+  while (key != target) {
+    const WalkKey reached = key;
+    if (!step(length)) break;
+    emit_free(reached);
   }
   // Counted once here rather than at every step: each step moves one axis one voxel in its
   // direction, so the steps are the key's distance from the origin's, the last one not emitted.
