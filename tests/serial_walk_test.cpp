@@ -35,9 +35,10 @@ bool reference_key(const Eigen::Vector3f& p, double resolution, std::array<uint1
 /// octomath::Vector3::norm(): the squares summed in float, the root in double.
 double reference_norm(const Eigen::Vector3f& v) { return std::sqrt(double(v.x() * v.x() + v.y() * v.y() + v.z() * v.z())); }
 
-/// OcTreeBaseImpl::computeRayKeys, statement for statement.
+/// OcTreeBaseImpl::computeRayKeys, statement for statement; counts in `length_stops` the
+/// walks stopped beyond the ray's length rather than at the end key.
 bool reference_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& end, double resolution,
-                        std::vector<Key>& ray) {
+                        std::vector<Key>& ray, std::size_t* length_stops = nullptr) {
   ray.clear();
   std::array<uint16_t, 3> key_origin, key_end;
   if (!reference_key(origin, resolution, key_origin) || !reference_key(end, resolution, key_end)) return false;
@@ -73,15 +74,19 @@ bool reference_ray_keys(const Eigen::Vector3f& origin, const Eigen::Vector3f& en
     t_max[dim] += t_delta[dim];
     if (current_key == key_end) break;
     const double dist_from_origin = std::min(std::min(t_max[0], t_max[1]), t_max[2]);
-    if (dist_from_origin > length) break;
+    if (dist_from_origin > length) {
+      if (length_stops) ++*length_stops;
+      break;
+    }
     ray.push_back(Key{current_key[0], current_key[1], current_key[2]});
   }
   return true;
 }
 
-/// OccupancyOcTreeBase::computeUpdate without a bounding box: the scan's updates, sorted.
+/// OccupancyOcTreeBase::computeUpdate without a bounding box: the scan's updates, sorted;
+/// `ray_keys` counts the free keys of all rays, repeats included (the stage's ray steps).
 std::vector<VoxelUpdate> reference_updates(const Eigen::Vector3f& origin, const std::vector<Eigen::Vector3f>& points,
-                                           double resolution, double max_range) {
+                                           double resolution, double max_range, std::size_t& ray_keys) {
   std::set<uint64_t> free_cells, occupied_cells;
   std::vector<Key> ray;
   for (const Eigen::Vector3f& p : points) {
@@ -89,6 +94,7 @@ std::vector<VoxelUpdate> reference_updates(const Eigen::Vector3f& origin, const 
     if (max_range < 0.0 || reference_norm(p - origin) <= max_range) {
       if (reference_ray_keys(origin, p, resolution, ray))
         for (const Key& key : ray) free_cells.insert(morton_code(key));
+      ray_keys += ray.size();
       std::array<uint16_t, 3> key;
       if (reference_key(p, resolution, key)) occupied_cells.insert(morton_code(Key{key[0], key[1], key[2]}));
     } else {
@@ -98,6 +104,7 @@ std::vector<VoxelUpdate> reference_updates(const Eigen::Vector3f& origin, const 
       const Eigen::Vector3f new_end = origin + direction * static_cast<float>(max_range);
       if (reference_ray_keys(origin, new_end, resolution, ray))
         for (const Key& key : ray) free_cells.insert(morton_code(key));
+      ray_keys += ray.size();
     }
   }
   std::vector<VoxelUpdate> updates;
@@ -189,9 +196,9 @@ TEST(SerialWalk, RayKeysEqualAPlainComputeRayKeysAndLiboctomap) {
     octomap::OcTree octomap_tree(resolution);
     std::vector<Key> reference, walked;
     octomap::KeyRay octomap_ray;
-    std::size_t dropped = 0, steps = 0;
+    std::size_t dropped = 0, steps = 0, length_stops = 0;
     for (const auto& [origin, end] : hostile_segments(resolution)) {
-      const bool reference_ok = reference_ray_keys(origin, end, resolution, reference);
+      const bool reference_ok = reference_ray_keys(origin, end, resolution, reference, &length_stops);
       walked.clear();
       const bool walked_ok = compute_ray_keys(origin, end, params, [&](const Key& key) { walked.push_back(key); });
       ASSERT_EQ(walked_ok, reference_ok) << origin.transpose() << " -> " << end.transpose();
@@ -207,6 +214,7 @@ TEST(SerialWalk, RayKeysEqualAPlainComputeRayKeysAndLiboctomap) {
     }
     EXPECT_GT(dropped, 0u);
     EXPECT_GT(steps, 60000u);  // the ray across the key range is walked
+    EXPECT_GT(length_stops, 100u);  // the walk's test of the length is exercised
   }
 }
 
@@ -228,8 +236,10 @@ TEST(SerialWalk, ScanUpdatesEqualAPlainComputeUpdate) {
         trace_points(origin, points, params, collector, counters);
         std::vector<VoxelUpdate> updates;
         collector.extract_sorted(updates);
-        ASSERT_TRUE(updates == reference_updates(origin, points, resolution, max_range))
+        std::size_t ray_keys = 0;
+        ASSERT_TRUE(updates == reference_updates(origin, points, resolution, max_range, ray_keys))
             << "origin " << origin.transpose() << ", resolution " << resolution << ", max range " << max_range;
+        EXPECT_EQ(counters.ray_steps, ray_keys);  // counted from the walk's last key, not a step at a time
         EXPECT_EQ(counters.non_finite_points, 1u);
       }
     }
