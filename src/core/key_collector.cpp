@@ -16,10 +16,13 @@ uint64_t brick_code_of(uint64_t packed) {
 }
 }  // namespace
 
-const std::array<uint16_t, 512> KeyCollector::kLocalMorton = [] {
-  std::array<uint16_t, 512> table{};
-  for (unsigned i = 0; i < 512; ++i)
-    table[i] = static_cast<uint16_t>(morton_code(Key{uint16_t(i & 7), uint16_t((i >> 3) & 7), uint16_t(i >> 6)}));
+const KeyCollector::LocalBits KeyCollector::kLocalBits = [] {
+  LocalBits table{};
+  for (unsigned i = 0; i < 512; ++i) {
+    const uint64_t morton = morton_code(Key{uint16_t(i & 7), uint16_t((i >> 3) & 7), uint16_t(i >> 6)});
+    table.bit[i] = uint64_t{1} << (morton & 63);
+    table.word[i] = static_cast<uint8_t>(morton >> 6);
+  }
   return table;
 }();
 

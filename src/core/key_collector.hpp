@@ -83,8 +83,8 @@ class KeyCollector {
         brick_ = &collector_.brick_at(packed_brick(key.key()));
         entry_ = key.fields;
       }
-      const unsigned local = kLocalMorton[local_index(key)];
-      brick_->free_bits[local >> 6] |= uint64_t{1} << (local & 63);
+      const unsigned local = local_index(key);
+      brick_->free_bits[kLocalBits.word[local]] |= kLocalBits.bit[local];
     }
 
    private:
@@ -130,8 +130,8 @@ class KeyCollector {
     return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 16) | ((uint64_t{key.z} >> 3) << 32);
   }
   static void set_bit(uint64_t* bits, const Key& key) {
-    const unsigned local = kLocalMorton[(key.x & 7) | ((key.y & 7) << 3) | ((key.z & 7) << 6)];
-    bits[local >> 6] |= uint64_t{1} << (local & 63);
+    const unsigned local = (key.x & 7) | ((key.y & 7) << 3) | ((key.z & 7) << 6);
+    bits[kLocalBits.word[local]] |= kLocalBits.bit[local];
   }
   void add(const Key& key, bool occupied) {
     const uint64_t packed = packed_brick(key);
@@ -146,8 +146,14 @@ class KeyCollector {
   void add_chunk();
   void grow();
 
-  /// Morton index inside a brick of the voxel (x | y << 3 | z << 6) & 511.
-  static const std::array<uint16_t, 512> kLocalMorton;
+  /// Where the voxel (x | y << 3 | z << 6) & 511 of a brick has its bit: the word and the
+  /// bit of its Morton index in the brick, both looked up, as a walk's step would otherwise
+  /// spend four shifts and moves on them.
+  struct LocalBits {
+    std::array<uint64_t, 512> bit;  ///< 1 << (morton & 63)
+    std::array<uint8_t, 512> word;  ///< morton >> 6
+  };
+  static const LocalBits kLocalBits;
 
   /// A slot's brick beside its coordinates: one cache line per look-up.
   struct Slot {
