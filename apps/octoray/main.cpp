@@ -14,12 +14,14 @@ namespace {
 /// threshold, and the next allocation takes fresh zero pages, one fault each. The reader
 /// thread allocates every scan's points and the mapping frees them: its heap was trimmed
 /// and refilled scan after scan (perf, indoor log at 0.2 m: the reader's writes into new
-/// points 7 % of the process, faults 5 %). Blocks below 32 MiB come from the heaps, and
-/// freed memory stays with the process until 256 MiB of it is free.
+/// points 7 % of the process, faults 5 %). Blocks below 4 MiB come from the heaps (a scan
+/// of points is 1-3 MiB), and a heap keeps up to 32 MiB free. Larger blocks stay mapped on
+/// their own: with blocks below 32 MiB on the heaps and 256 MiB kept free, the peak memory at
+/// Ouster 0.2 m grew from 30.8 to 51.6 MiB.
 void keep_freed_memory() {
 #if defined(__GLIBC__)
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
+  mallopt(M_TRIM_THRESHOLD, 32 << 20);
 #endif
 }
 
