@@ -40,7 +40,6 @@ class KeyCollector {
     return slot.packed_plus_one == packed + 1 ? *slot.brick : find_or_insert(packed);
   }
 
-
   /// Adds keys through a brick pointer of its own: a local Cursor stays in registers, where
   /// the collector's members would be reloaded after every bit store. Several cursors (and
   /// walk cursors) may add to one collector.
