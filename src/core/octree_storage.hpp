@@ -70,8 +70,9 @@ struct Arena {
       block = static_cast<uint32_t>(masks.size());
       masks.push_back(0);
       if ((block >> kChunkShift) >= chunks.size()) {
-        // A tree that fills one chunk is large: its later chunks are huge pages at once
-        // (at Ouster 0.1 m, 4 KiB pages faulted in one by one cost stage 3 a third more).
+        // A tree that fills one chunk is large: its later chunks are huge pages at once (at
+        // Ouster 0.1 m serial, stage 3 took 0.381 s with 4 KiB pages faulted in one by one,
+        // 0.243 s with huge pages).
         chunks.emplace_back();
         if (chunks.size() > 1) chunks.back().reserve(Chunk::kMaxSize);
       }
