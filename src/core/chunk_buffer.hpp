@@ -83,8 +83,7 @@ class ChunkBuffer {
 
   /// The memory the chunk holds: a page-on-touch mapping only the pages its elements fill.
   std::size_t memory_bytes() const {
-    constexpr std::size_t kPageBytes = 4096;
-    if (storage_ == Storage::on_touch) return (size_ * sizeof(T) + kPageBytes - 1) & ~(kPageBytes - 1);
+    if (storage_ == Storage::on_touch) return whole_pages(size_ * sizeof(T));
     if (storage_ == Storage::huge_now) return kHugePageBytes;
     return capacity_ * sizeof(T);
   }

@@ -20,6 +20,10 @@
 namespace octoray::detail {
 
 inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
+inline constexpr std::size_t kPageBytes = 4096;
+
+/// `bytes` rounded up to whole 4 KiB pages.
+inline constexpr std::size_t whole_pages(std::size_t bytes) { return (bytes + kPageBytes - 1) & ~(kPageBytes - 1); }
 
 /// Asks the kernel to back the whole huge pages inside [data, data + bytes) with huge
 /// pages. Only pages not touched yet benefit, so call it before the first write.
@@ -48,8 +52,7 @@ enum class Paging {
 /// 40-58 ms of system time a copy, against 3 ms on 1).
 inline void* map_pages(std::size_t bytes, Paging paging) {
 #if defined(MADV_HUGEPAGE)
-  constexpr std::size_t kPageBytes = 4096;
-  const std::size_t mapped = (bytes + kPageBytes - 1) & ~(kPageBytes - 1);
+  const std::size_t mapped = whole_pages(bytes);
   const std::size_t span = mapped + kHugePageBytes;  // room to start on a huge page
   void* raw = mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (raw == MAP_FAILED) throw std::bad_alloc();

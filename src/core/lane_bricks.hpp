@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Where four keys' bits lie in their KeyCollector bricks, in AVX2 registers: the word of the
-// brick and the bit, found without unpacking the keys (the lane feed's occupied keys).
+// brick and the bit, found without unpacking the keys (the lane feed's occupied keys; the
+// AVX2 lanes' free bits, whose word's bit is the same bit).
 #pragma once
 
 #include "core/key_collector.hpp"

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "core/free_word_log.hpp"
+#include "core/lane_bricks.hpp"
 
 #include <immintrin.h>
 
@@ -57,7 +58,7 @@ class LaneWords {
     const __m256i holding = _mm256_andnot_si256(_mm256_cmpeq_epi64(bits_, _mm256_setzero_si256()), leaving);
     append(_mm256_movemask_pd(_mm256_castsi256_pd(holding)));
     word_key_ = _mm256_blendv_epi8(word_key_, word_key, leaving);
-    bits_ = _mm256_or_si256(_mm256_andnot_si256(leaving, bits_), _mm256_and_si256(emit_lanes, word_bit(key)));
+    bits_ = _mm256_or_si256(_mm256_andnot_si256(leaving, bits_), _mm256_and_si256(emit_lanes, brick_bits(key).bit));
   }
 
   /// Appends every lane's word and writes the log into the bricks: the walk is over.
@@ -69,18 +70,6 @@ class LaneWords {
   }
 
  private:
-  /// The bit of each key in its word: the Morton index of the fields' low 2 bits (each
-  /// spread to every third bit by a byte shuffle, x, y, z interleaved as morton_code does).
-  [[gnu::target("avx2")]] static __m256i word_bit(__m256i key) {
-    const __m256i spread_table = _mm256_setr_epi8(0, 1, 8, 9, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,  //
-                                                  0, 1, 8, 9, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0);
-    const __m256i spread =
-        _mm256_shuffle_epi8(spread_table, _mm256_and_si256(key, _mm256_set1_epi64x(0x0000000300030003)));
-    const __m256i morton =
-        _mm256_or_si256(spread, _mm256_or_si256(_mm256_srli_epi64(spread, 15), _mm256_srli_epi64(spread, 30)));
-    return _mm256_sllv_epi64(_mm256_set1_epi64x(1), _mm256_and_si256(morton, _mm256_set1_epi64x(63)));
-  }
-
   [[gnu::target("avx2")]] void append(int lanes) {
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(log_.next_keys()), compress(word_key_, lanes));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(log_.next_bits()), compress(bits_, lanes));
