@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <vector>
 
 namespace octoray {
 namespace {
@@ -34,6 +35,25 @@ TEST(Key, CoordToKeyMatchesOctoMap) {
     if (valid) EXPECT_EQ(*key, expected) << c;
   }
   EXPECT_FALSE(coord_to_key(std::nan(""), inverse).has_value());
+}
+
+// coord_to_key floors by truncation: negative fractions, negative whole keys and values
+// just below zero are where truncation and floor part.
+TEST(Key, CoordToKeyMatchesOctoMapAcrossTheRange) {
+  octomap::OcTree reference(0.1);
+  const double inverse = 1.0 / 0.1;
+  std::vector<double> coordinates = {-1e-300, -5e-324, -0.1, -0.2, -0.3, -3276.7, -3276.75, -3276.79999};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> anywhere(-3277.0, 3277.0);
+  for (int i = 0; i < 100000; ++i) coordinates.push_back(anywhere(rng));
+  for (int step = -32768; step <= 32768; step += 7) coordinates.push_back(step * 0.1);
+  for (double c : coordinates) {
+    octomap::key_type expected;
+    const bool valid = reference.coordToKeyChecked(c, expected);
+    const auto key = coord_to_key(c, inverse);
+    ASSERT_EQ(key.has_value(), valid) << c;
+    if (valid) ASSERT_EQ(*key, expected) << c;
+  }
 }
 
 class OctreeApiTest : public ::testing::Test {

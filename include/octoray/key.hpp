@@ -22,7 +22,10 @@ inline std::optional<uint16_t> coord_to_key(double coordinate_m, double inverse_
   const double scaled = inverse_resolution * coordinate_m;
   // Compare in double before any int cast: casting NaN or huge values to int is undefined.
   if (!(scaled >= -kTreeMaxVal && scaled < kTreeMaxVal)) return std::nullopt;
-  const int key = static_cast<int>(__builtin_floor(scaled)) + kTreeMaxVal;
+  // floor() by truncation, one less for a negative fraction: exact in this range, and
+  // without SSE4.1's roundsd the compiler's floor takes three times the instructions.
+  const int truncated = static_cast<int>(scaled);
+  const int key = truncated - (scaled < truncated) + kTreeMaxVal;
   return static_cast<uint16_t>(key);
 }
 
