@@ -168,26 +168,46 @@ TEST(SerialWalk, WalkKeyStepsWrapLikeUint16AndStayInTheirField) {
   EXPECT_FALSE(key == WalkKey::of(corner));
 }
 
-TEST(SerialWalk, CollectorSetsTheSameBitForAWalkKeyAsForItsKey) {
+/// Every voxel of bricks inside and at the ends of the key range, random keys, and walk keys
+/// stepped past the range's ends (fields outside the key's 16 bits, keys wrapped): each
+/// walk cursor sets the bits that a Cursor sets for the walk keys' keys.
+template <class WalkCursor>
+void expect_walk_cursor_sets_the_bits_of_the_keys() {
   std::mt19937 rng(3);
-  std::vector<Key> keys;
-  for (unsigned local = 0; local < 512; ++local)  // every voxel of a brick, and of bricks at the key range's ends
-    for (const uint16_t base : {uint16_t{0}, uint16_t{8 * 4000}, uint16_t{65528}})
-      keys.push_back(Key{uint16_t(base + (local & 7)), uint16_t(base + ((local >> 3) & 7)), uint16_t(base + (local >> 6))});
-  for (int i = 0; i < 5000; ++i) keys.push_back(Key{uint16_t(rng()), uint16_t(rng()), uint16_t(rng())});
+  std::vector<WalkKey> walk_keys;
+  for (unsigned local = 0; local < 512; ++local)
+    for (const uint16_t base : {uint16_t{0}, uint16_t{8 * 4000}, uint16_t{65528}}) {
+      const uint16_t fields[3] = {uint16_t(base + (local & 7)), uint16_t(base + ((local >> 3) & 7)),
+                                  uint16_t(base + (local >> 6))};
+      walk_keys.push_back(WalkKey::of(fields));
+    }
+  for (int i = 0; i < 5000; ++i) {
+    const uint16_t fields[3] = {uint16_t(rng()), uint16_t(rng()), uint16_t(rng())};
+    walk_keys.push_back(WalkKey::of(fields));
+  }
+  const uint16_t corner[3] = {3, 65532, 0};
+  for (int axis = 0; axis < 3; ++axis)
+    for (const int step : {-1, 1}) {
+      WalkKey key = WalkKey::of(corner);
+      for (int i = 0; i < 20; ++i) walk_keys.push_back(WalkKey{key.fields += WalkKey::step_of(axis, step)});
+    }
   KeyCollector by_key, by_walk_key;
   KeyCollector::Cursor key_cursor(by_key);
-  KeyCollector::WalkCursor walk_key_cursor(by_walk_key);
-  for (const Key& key : keys) {
-    const uint16_t fields[3] = {key.x, key.y, key.z};
-    key_cursor.add_free(key);
-    walk_key_cursor.add_free(WalkKey::of(fields));
+  WalkCursor walk_key_cursor(by_walk_key);
+  for (const WalkKey& key : walk_keys) {
+    key_cursor.add_free(key.key());
+    walk_key_cursor.add_free(key);
   }
   UpdateList expected, updates;
   by_key.extract_sorted(expected);
   by_walk_key.extract_sorted(updates);
-  EXPECT_EQ(expected.size(), 3 * 512 + 5000u);
+  EXPECT_GT(expected.size(), 3 * 512 + 5000u);
   EXPECT_TRUE(updates == expected);
+}
+
+TEST(SerialWalk, CollectorSetsTheSameBitForAWalkKeyAsForItsKey) {
+  expect_walk_cursor_sets_the_bits_of_the_keys<KeyCollector::BrickChangeCursor>();
+  expect_walk_cursor_sets_the_bits_of_the_keys<KeyCollector::EveryStepCursor>();
 }
 
 TEST(SerialWalk, RayKeysEqualAPlainComputeRayKeysAndLiboctomap) {

@@ -63,17 +63,19 @@ class KeyCollector {
     Brick* brick_ = nullptr;
   };
 
-  /// Adds one ray walk's free keys (WalkKey, ray_keys.hpp): a step costs a compare and a
-  /// bit; the key is unpacked and its brick looked up only when the walk enters another brick
-  /// (about every eighth step). A local of the walk, so that its state stays in registers:
-  /// a member of a longer-lived object would be reloaded after every bit store (a uint64_t
-  /// store may alias it).
-  class WalkCursor {
+  /// Two cursors add a ray walk's free keys (WalkKey, ray_keys.hpp), each finding a step's
+  /// brick in its own way; trace_points picks one for each ray by its length. Both are
+  /// locals of the walk, so that their state stays in registers: a member of a longer-lived object
+  /// would be reloaded after every bit store (a uint64_t store may alias it).
+  ///
+  /// BrickChangeCursor looks the brick up only when the walk enters another one (a step
+  /// costs a compare): the cheaper way for a ray that crosses few brick borders.
+  class BrickChangeCursor {
    public:
-    explicit WalkCursor(KeyCollector& collector) : collector_(collector) {}
+    explicit BrickChangeCursor(KeyCollector& collector) : collector_(collector) {}
     void add_free(const WalkKey& key) {
       if ((key.fields ^ entry_) & kAboveBrick) {
-        brick_ = &collector_.brick_at(packed_brick(key.key()));
+        brick_ = &collector_.brick_at(packed_brick(key));
         entry_ = key.fields;
       }
       const unsigned local = local_index(key);
@@ -81,16 +83,6 @@ class KeyCollector {
     }
 
    private:
-    /// (x & 7) | (y & 7) << 3 | (z & 7) << 6 of a WalkKey by one multiply: the low 3 bits
-    /// of its fields (bits 0, 21, 42) shifted by 48, 30 and 12 land in bits 48-50, 51-53 and
-    /// 54-56; the other six shifted copies fall below bit 48 or beyond bit 63, all in bits of
-    /// their own, so the sum carries nothing into bits 48-56.
-    static unsigned local_index(const WalkKey& key) {
-      static_assert(WalkKey::kFieldBits == 21);
-      constexpr uint64_t kLowBits = 7 | (uint64_t{7} << 21) | (uint64_t{7} << 42);
-      constexpr uint64_t kGather = (uint64_t{1} << 48) | (uint64_t{1} << 30) | (uint64_t{1} << 12);
-      return static_cast<unsigned>(((key.fields & kLowBits) * kGather) >> 48);
-    }
     /// The bits of a WalkKey's fields above the low 3: its brick.
     static constexpr uint64_t kAboveBrick = ~((uint64_t{7}) | (uint64_t{7} << WalkKey::kFieldBits) |
                                               (uint64_t{7} << (2 * WalkKey::kFieldBits)));
@@ -98,6 +90,22 @@ class KeyCollector {
     /// The walk key that entered the brick; all ones differ from every WalkKey (whose bit 63 is 0).
     uint64_t entry_ = ~uint64_t{0};
     Brick* brick_ = nullptr;
+  };
+
+  /// EveryStepCursor looks the brick up at every step, mostly a hit in the first slot (a
+  /// branch that predicts well). On a long ray the walk enters another brick about every
+  /// eighth step, at random, and BrickChangeCursor's branch on it mispredicts so often that
+  /// this costs less.
+  class EveryStepCursor {
+   public:
+    explicit EveryStepCursor(KeyCollector& collector) : collector_(collector) {}
+    void add_free(const WalkKey& key) {
+      const unsigned local = local_index(key);
+      collector_.brick_at(packed_brick(key)).free_bits[kLocalBits.word[local]] |= kLocalBits.bit[local];
+    }
+
+   private:
+    KeyCollector& collector_;
   };
 
   /// Forgets all keys, keeping the memory for the next scan.
@@ -124,6 +132,22 @@ class KeyCollector {
   }
   static uint64_t packed_brick(const Key& key) {
     return (uint64_t{key.x} >> 3) | ((uint64_t{key.y} >> 3) << 16) | ((uint64_t{key.z} >> 3) << 32);
+  }
+  /// packed_brick(key.key()) without unpacking the key: bits 3-15 of each field.
+  static uint64_t packed_brick(const WalkKey& key) {
+    static_assert(WalkKey::kFieldBits == 21);
+    const uint64_t f = key.fields;
+    return ((f >> 3) & 0x1FFF) | ((f >> 8) & (uint64_t{0x1FFF} << 16)) | ((f >> 13) & (uint64_t{0x1FFF} << 32));
+  }
+  /// (x & 7) | (y & 7) << 3 | (z & 7) << 6 of a WalkKey by one multiply: the low 3 bits
+  /// of its fields (bits 0, 21, 42) shifted by 48, 30 and 12 land in bits 48-50, 51-53 and
+  /// 54-56; the other six shifted copies fall below bit 48 or beyond bit 63, all in bits of
+  /// their own, so the sum carries nothing into bits 48-56.
+  static unsigned local_index(const WalkKey& key) {
+    static_assert(WalkKey::kFieldBits == 21);
+    constexpr uint64_t kLowBits = 7 | (uint64_t{7} << 21) | (uint64_t{7} << 42);
+    constexpr uint64_t kGather = (uint64_t{1} << 48) | (uint64_t{1} << 30) | (uint64_t{1} << 12);
+    return static_cast<unsigned>(((key.fields & kLowBits) * kGather) >> 48);
   }
   static void set_bit(uint64_t* bits, const Key& key) {
     const unsigned local = (key.x & 7) | ((key.y & 7) << 3) | ((key.z & 7) << 6);

@@ -7,16 +7,33 @@
 #include "core/key_collector.hpp"
 #include "core/update_stage.hpp"
 
+#include <cstdlib>
 #include <span>
 
 namespace octoray::detail {
 
-/// walk_ray into `collector`, out of the loop over points: alone, the walk has the registers
-/// to itself, where inlined there that loop's values push the walk's onto the stack.
-/// Returns how many free keys it added.
-[[gnu::noinline]] inline uint64_t walk_free_keys(const RayWalk& walk, KeyCollector& collector) {
-  KeyCollector::WalkCursor cursor(collector);
+/// walk_ray into `collector` through a `Cursor`, out of the loop over points: alone, the walk
+/// has the registers to itself, where inlined there that loop's values push the walk's onto
+/// the stack. Returns how many free keys it added.
+template <class Cursor>
+[[gnu::noinline]] uint64_t walk_free_keys_with(const RayWalk& walk, KeyCollector& collector) {
+  Cursor cursor(collector);
   return walk_ray(walk, [&](const WalkKey& key) { cursor.add_free(key); });
+}
+
+/// Rays shorter than this, counting the voxels between their origin and end keys along all
+/// three axes, cross about six brick borders or fewer. Measured, serial stage: with a brick
+/// look-up at every step a long ray's walk took 6-14 % less time (KITTI and Ouster at 0.1 and
+/// 0.2 m), the indoor log's rays (18 steps on average) 6-8 % more; one walk for both, even
+/// with this choice inside it, was slower than each alone.
+constexpr int kShortRayVoxels = 48;
+
+/// walk_free_keys_with the cursor that suits the ray's length.
+inline uint64_t walk_free_keys(const RayWalk& walk, KeyCollector& collector) {
+  int voxels = 0;
+  for (int axis = 0; axis < 3; ++axis) voxels += std::abs(int{walk.target[axis]} - int{walk.key[axis]});
+  return voxels < kShortRayVoxels ? walk_free_keys_with<KeyCollector::BrickChangeCursor>(walk, collector)
+                                  : walk_free_keys_with<KeyCollector::EveryStepCursor>(walk, collector);
 }
 
 /// OctoMap's computeUpdate for each finite point of `points` from a finite `origin`: the
