@@ -53,6 +53,11 @@ inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::V
   KeyCollector::Cursor cursor(collector);
   const std::optional<Key> origin_key = point_to_key(origin, params.inverse_resolution);
   bool origin_added = false;
+  // Each walk is set up before the previous one walks: the setup's square roots and
+  // divisions then take their latency beside that walk, not before this one.
+  RayWalk walks[2];
+  int set_up = 0;    // where the next ray is set up
+  int waiting = -1;  // the walk set up and not yet walked
   for (const Eigen::Vector3f& point : points) {
     if (!is_finite(point)) {
       ++run.non_finite_points;
@@ -61,15 +66,17 @@ inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::V
     ++run.rays;
     const RayEnd ray = ray_end(origin, point, params);
     const std::optional<Key> end_key = point_to_key(ray.end, params.inverse_resolution);
-    RayWalk walk;
-    const RayStart start = start_ray_with_keys(origin, ray.end, origin_key, end_key, params, walk);
+    const RayStart start = start_ray_with_keys(origin, ray.end, origin_key, end_key, params, walks[set_up]);
     if (start == RayStart::dropped) ++run.dropped_rays;
     if (ray.hit && end_key) cursor.add_occupied(*end_key);
     if (start != RayStart::walk) continue;
     if (!origin_added) cursor.add_free(*origin_key);
     origin_added = true;
-    run.ray_steps += 1 + walk_free_keys(walk, collector);
+    if (waiting >= 0) run.ray_steps += 1 + walk_free_keys(walks[waiting], collector);
+    waiting = set_up;
+    set_up ^= 1;
   }
+  if (waiting >= 0) run.ray_steps += 1 + walk_free_keys(walks[waiting], collector);
   counters += run;
 }
 
