@@ -189,7 +189,10 @@ void expect_walk_cursor_sets_the_bits_of_the_keys() {
   for (int axis = 0; axis < 3; ++axis)
     for (const int step : {-1, 1}) {
       WalkKey key = WalkKey::of(corner);
-      for (int i = 0; i < 20; ++i) walk_keys.push_back(WalkKey{key.fields += WalkKey::step_of(axis, step)});
+      for (int i = 0; i < 20; ++i) {
+        key.fields += WalkKey::step_of(axis, step);
+        walk_keys.push_back(key);
+      }
     }
   KeyCollector by_key, by_walk_key;
   KeyCollector::Cursor key_cursor(by_key);

@@ -65,8 +65,8 @@ class KeyCollector {
 
   /// Two cursors add a ray walk's free keys (WalkKey, ray_keys.hpp), each finding a step's
   /// brick in its own way; trace_points picks one for each ray by its length. Both are
-  /// locals of the walk, so that their state stays in registers: a member of a longer-lived object
-  /// would be reloaded after every bit store (a uint64_t store may alias it).
+  /// locals of the walk, so that their state stays in registers: a member of a longer-lived
+  /// object would be reloaded after every bit store (a uint64_t store may alias it).
   ///
   /// BrickChangeCursor looks the brick up only when the walk enters another one (a step
   /// costs a compare): the cheaper way for a ray that crosses few brick borders.
