@@ -56,8 +56,8 @@ inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::V
   // Each walk is set up before the previous one walks: the setup's square roots and
   // divisions then take their latency beside that walk, not before this one.
   RayWalk walks[2];
-  int set_up = 0;    // where the next ray is set up
-  int waiting = -1;  // the walk set up and not yet walked
+  int set_up = 0;             // where the next ray is set up
+  bool walk_waiting = false;  // walks[set_up ^ 1] is set up and not yet walked
   for (const Eigen::Vector3f& point : points) {
     if (!is_finite(point)) {
       ++run.non_finite_points;
@@ -72,11 +72,11 @@ inline void trace_points(const Eigen::Vector3f& origin, std::span<const Eigen::V
     if (start != RayStart::walk) continue;
     if (!origin_added) cursor.add_free(*origin_key);
     origin_added = true;
-    if (waiting >= 0) run.ray_steps += 1 + walk_free_keys(walks[waiting], collector);
-    waiting = set_up;
+    if (walk_waiting) run.ray_steps += 1 + walk_free_keys(walks[set_up ^ 1], collector);
+    walk_waiting = true;
     set_up ^= 1;
   }
-  if (waiting >= 0) run.ray_steps += 1 + walk_free_keys(walks[waiting], collector);
+  if (walk_waiting) run.ray_steps += 1 + walk_free_keys(walks[set_up ^ 1], collector);
   counters += run;
 }
 
