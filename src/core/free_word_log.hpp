@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Stage 2 deferred: the lanes (lane_words_avx512.hpp) collect each ray's free bits per
-// 64-bit word of a brick (4x4x4 voxels, about four steps of a ray) in registers, and append
-// a word to this log when a lane steps out of it. The log is written into KeyCollector's
-// bricks in batches: there each word costs a first-slot probe and one OR, in a plain loop
-// that the lanes' gathers, scalar stores and branches do not share.
+// Stage 2 deferred: the lanes (lane_words.hpp, lane_words_avx512.hpp) collect each ray's
+// free bits per 64-bit word of a brick (4x4x4 voxels, about four steps of a ray) in
+// registers, and append a word to this log when a lane steps out of it. The log is written
+// into KeyCollector's bricks in batches: there each word costs a first-slot probe and one
+// OR, in a plain loop of its own rather than among the lanes' register work.
 // Words are only ever ORed, so the order and the repeats of the log change no bit.
 #pragma once
 
