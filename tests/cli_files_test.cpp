@@ -54,11 +54,13 @@ TEST(CliFiles, NoCommandWritesOverItsInputAndExtensionsAreChecked) {
   EXPECT_EQ(files_in(dir.path()), (std::set<std::string>{"g.bt", "v.mls", "v.png", "scan.bt"}));
 }
 
-/// Starts a checkpointed map of the Ouster log and stops it with SIGTERM after its first
+/// Starts a checkpointed map of the Ouster log ten times over (30 scans, 0.2 s; the log
+/// alone, 30 ms, could end before the signal came) and stops it with SIGTERM after its first
 /// checkpoint; leaves only the checkpoint (sidecar and tree) in `dir`. Returns the arguments.
 std::vector<std::string> checkpointed_run(const ScratchDir& dir) {
-  std::vector<std::string> args{"map", ouster_graph(), "-o", dir / "m.ot", "--resolution", "0.4",
-                                "--max-range", "20", "--checkpoint-every", "1"};
+  std::vector<std::string> args{"map"};
+  for (int logs = 0; logs < 10; ++logs) args.push_back(ouster_graph());
+  args.insert(args.end(), {"-o", dir / "m.ot", "--resolution", "0.4", "--max-range", "20", "--checkpoint-every", "1"});
   const pid_t pid = spawn_octoray(args);
   for (int polls = 0; polls < 4000 && !std::filesystem::exists(dir / "m.ot.checkpoint"); ++polls)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -79,7 +81,8 @@ TEST(CliFiles, EditedOrMismatchedCheckpointsAreRefusedAndNothingIsDeleted) {
 
   // scans_done edited: the sidecar's own checksum fails.
   std::string edited = sidecar;
-  edited.replace(edited.find("scans_done ") + 11, 1, "9");
+  char& digit = edited[edited.find("scans_done ") + 11];
+  digit = digit == '9' ? '8' : '9';
   write_text(dir / "m.ot.checkpoint", edited);
   expect_refused(run_octoray(args), 2, "octoray: " + (dir / "m.ot.checkpoint") + ": checksum mismatch");
 
@@ -152,13 +155,14 @@ TEST(CliFiles, AMissingInputIsReportedBeforeAnyScanIsMapped) {
 TEST(CliFiles, InterruptKeepsTheOutputAndWritesTheMapSoFarBesideIt) {
   ScratchDir dir;
   write_text(dir / "k.bt", "a complete map of an earlier run");
-  // 60 scans: about 5 s on a quiet 2-core machine, so the run is still mapping when the signal comes.
+  // 600 scans: about 7 s on a quiet 2-core machine (60 took 0.75 s, done before a signal at
+  // 1.5 s), so the run is still mapping when the signal comes.
   std::vector<std::string> args{"map"};
-  for (int graphs = 0; graphs < 20; ++graphs) args.push_back(ouster_graph());
+  for (int graphs = 0; graphs < 200; ++graphs) args.push_back(ouster_graph());
   args.insert(args.end(), {"-o", dir / "k.bt", "--resolution", "0.2", "--max-range", "30"});
   const pid_t pid =
       spawn_octoray(args, (dir.path().parent_path() / (dir.path().filename().string() + ".err")).string());
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
   const auto signalled = std::chrono::steady_clock::now();
   kill(pid, SIGINT);
   EXPECT_EQ(wait_exit_within(pid, 20), 130);
