@@ -32,10 +32,11 @@ AutoOffer vulkan_refused() { return {false, "no Vulkan GPU: " + vulkan_not_built
 constexpr BackendEntry kTable[] = {
     // backend, name, help, unavailable reason, stage, double buffered, parallel merge, bbx limit, auto rank, auto offer,
     // devices, ray caster
-    {Backend::serial, "serial", "the reference, one thread", runs_anywhere, serial_stage, false, false, true, 0, nullptr,
-     nullptr, nullptr},
-    {Backend::tbb, "tbb", "TBB on the CPU's cores", runs_anywhere, tbb_stage, false, true, true, 1, always_taken, nullptr,
-     nullptr},
+    {Backend::serial, "serial", "the reference, one ray at a time on one thread", runs_anywhere, serial_stage, false,
+     false, true, 0, nullptr, nullptr, nullptr},
+    {Backend::tbb, "tbb",
+     "TBB on the CPU's cores, with AVX2 several rays at a time (the fastest on one core too: --threads 1)",
+     runs_anywhere, tbb_stage, false, true, true, 1, always_taken, nullptr, nullptr},
 #ifdef OCTORAY_HAVE_VULKAN
     {Backend::vulkan, "vulkan", "a Vulkan GPU, or lavapipe on the CPU", vulkan_unavailable_reason, vulkan_stage, true,
      true, false, 2, vulkan_auto_offer, list_vulkan_devices, make_vulkan_ray_caster},
