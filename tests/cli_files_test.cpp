@@ -22,6 +22,13 @@ namespace {
 
 std::string ouster_graph() { return test_data_dir() + "/ouster-os1-128/scans.graph"; }
 
+/// `map` and the Ouster log `times` over: a run as long as a test needs it to be.
+std::vector<std::string> map_ouster_log(int times) {
+  std::vector<std::string> args{"map"};
+  for (int i = 0; i < times; ++i) args.push_back(ouster_graph());
+  return args;
+}
+
 /// A small .bt and .mls in `dir` to feed the mls subcommands.
 void make_maps(const ScratchDir& dir) {
   ASSERT_EQ(run_octoray({"map", kSphericalScan, "-o", dir / "g.bt", "--resolution", "0.5", "--mls", dir / "v.mls"})
@@ -58,8 +65,7 @@ TEST(CliFiles, NoCommandWritesOverItsInputAndExtensionsAreChecked) {
 /// alone, 30 ms, could end before the signal came) and stops it with SIGTERM after its first
 /// checkpoint; leaves only the checkpoint (sidecar and tree) in `dir`. Returns the arguments.
 std::vector<std::string> checkpointed_run(const ScratchDir& dir) {
-  std::vector<std::string> args{"map"};
-  for (int logs = 0; logs < 10; ++logs) args.push_back(ouster_graph());
+  std::vector<std::string> args = map_ouster_log(10);
   args.insert(args.end(), {"-o", dir / "m.ot", "--resolution", "0.4", "--max-range", "20", "--checkpoint-every", "1"});
   const pid_t pid = spawn_octoray(args);
   for (int polls = 0; polls < 4000 && !std::filesystem::exists(dir / "m.ot.checkpoint"); ++polls)
@@ -157,8 +163,7 @@ TEST(CliFiles, InterruptKeepsTheOutputAndWritesTheMapSoFarBesideIt) {
   write_text(dir / "k.bt", "a complete map of an earlier run");
   // 600 scans: about 7 s on a quiet 2-core machine (60 took 0.75 s, done before a signal at
   // 1.5 s), so the run is still mapping when the signal comes.
-  std::vector<std::string> args{"map"};
-  for (int graphs = 0; graphs < 200; ++graphs) args.push_back(ouster_graph());
+  std::vector<std::string> args = map_ouster_log(200);
   args.insert(args.end(), {"-o", dir / "k.bt", "--resolution", "0.2", "--max-range", "30"});
   const pid_t pid =
       spawn_octoray(args, (dir.path().parent_path() / (dir.path().filename().string() + ".err")).string());
